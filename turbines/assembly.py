@@ -20,7 +20,6 @@ from typing import Callable
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-import pandas as pd
 
 from . import frames
 from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, _cross, add_blade, add_tower,
@@ -28,6 +27,7 @@ from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, _cross, add_blad
 from .definition import TurbineDefinition
 from .errors import DefinitionError
 from .modal import rna_rigid_body
+from .simulation import SimulationModel
 
 ROTOR_MODES = ("imposed", "free", "parked")
 
@@ -89,7 +89,7 @@ CHANNEL_UNITS = {"time": "s", "rotorSpeed": "rad/s", "rotorAzimuth": "rad",
                  "shaftTorque": "N m", "generatorTorque": "N m", "generatorPower": "W"}
 
 
-class TurbineModel:
+class TurbineModel(SimulationModel):
     """The assembled turbine. Use :meth:`run` to simulate; :meth:`blade_states` and
     :meth:`apply_blade_loads` (global frame arrays) are what an aerodynamic model needs."""
 
@@ -200,8 +200,8 @@ class TurbineModel:
         self._generator_q = 0.0
         self._batch = CmsBladeSet(self.blades) if all(isinstance(b, CmsBody)
                                                       for b in self.blades) else None
-        self._records: list[dict] = []
-        self._extra_units: dict = {}
+        self.threads = options.threads
+        self._init_records()
         self._blade_loads = [np.zeros((self._n_load, 3)) for _ in self.blades]
         self._blade_moments = [np.zeros((self._n_load, 3)) for _ in self.blades]
         mbs.Assemble()
@@ -438,76 +438,18 @@ class TurbineModel:
         return out
 
     # ------------------------------------------------------------------ simulation
-    def settings(self, h: float, end: float) -> exu.SimulationSettings:
-        s = exu.SimulationSettings()
-        ti = s.timeIntegration
-        ti.endTime, ti.numberOfSteps = end, int(round(end / h))
-        ti.generalizedAlpha.spectralRadius = 0.8
-        ti.newton.useModifiedNewton = True
-        ti.newton.relativeTolerance = 1e-6
-        ti.newton.absoluteTolerance = 1.0      # [N]: loads are 1e3..1e7 N
-        ti.verboseMode = 0
-        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-        s.parallel.numberOfThreads = self.options.threads
-        s.solution.file.write = False
-        s.show.computationTime = False
-        s.show.statistics = False
-        return s
-
-    def run(self, duration: float, h: float = 0.01, on_step: Callable | None = None,
-            output_dt: float | None = None, progress: Callable | None = None,
-            extra_channels: Callable | None = None) -> pd.DataFrame:
-        """Simulate ``duration`` [s] with step ``h`` [s].
-
-        ``on_step(model, t)`` is called once per step before it, with the state of the step's
-        start and ``t`` its end time (the place to update aerodynamic loads); ``extra_channels(model)`` returns a dict of further channels (with
-        ``(value, unit)`` pairs) recorded with the structural ones. Channels are recorded every ``output_dt`` (default ``max(h, 0.02)``).
-        A run that diverges or is interrupted returns what it recorded, with
-        ``df.attrs['status']`` saying why it stopped.
-        """
-        if duration <= 0 or h <= 0:
-            raise ValueError(f"duration and h must be > 0 (got {duration}, {h})")
-        dt_out = output_dt or max(h, 0.05)
-        self._next_out = self.mbs.systemData.GetTime()
+    def _before_run(self):
         self._top_reference_setup()
 
-        ramp = self.options.rotor.kind == "imposed" and self.options.rotor.ramp_s > 0
+    def _before_step(self, t, h):
+        rotor = self.options.rotor
+        if rotor.kind == "imposed" and rotor.ramp_s > 0 and t <= rotor.ramp_s + h:
+            self.mbs.SetObjectParameter(self._drive, "offset", self._speed_target(t))
+        if self._drive is None:
+            self._apply_generator()
 
-        def prestep(mbs, t):
-            if ramp and t <= self.options.rotor.ramp_s + h:
-                mbs.SetObjectParameter(self._drive, "offset", self._speed_target(t))
-            if self._drive is None:
-                self._apply_generator()
-            if on_step is not None:
-                on_step(self, t)
-            if t >= self._next_out - 1e-9:
-                # the pre-step hook sees the state of the step's start, t - h
-                self._records.append(self._record(extra_channels, t - h))
-                self._next_out += dt_out
-                if progress is not None:
-                    progress(t, duration)
-            return True
-        self.mbs.SetPreStepUserFunction(prestep)
-        self.status = "completed"
-        try:
-            exu.SolveDynamic(self.mbs, self.settings(h, self.mbs.systemData.GetTime() + duration),
-                             updateInitialValues=True)
-            if on_step is not None:       # loads for the final state, then record it
-                on_step(self, self.mbs.systemData.GetTime())
-            self._records.append(self._record(extra_channels))
-        except exu.SolverError as exc:  # pragma: no cover - exercised by the runner tests
-            self.status = f"diverged at t = {self.mbs.systemData.GetTime():.3f} s: {exc}"
-        except KeyboardInterrupt:  # pragma: no cover
-            self.status = f"interrupted at t = {self.mbs.systemData.GetTime():.3f} s"
-        return self.results()
-
-    def _record(self, extra, time=None):
-        ch = self.channels(time)
-        if extra is not None:
-            for k, (v, unit) in extra(self).items():
-                ch[k] = v
-                self._extra_units[k] = unit
-        return ch
+    def channel_units(self, columns) -> dict:
+        return channel_units(columns)
 
     def _apply_generator(self):
         rotor = self.options.rotor
@@ -525,12 +467,6 @@ class TurbineModel:
             st = self.tower.body.states(self.mbs)
             self._top_reference = st.position[-1].copy()
             self._top_rotation_ref = st.rotation[-1].copy()
-
-    def results(self) -> pd.DataFrame:
-        df = pd.DataFrame(self._records)
-        df.attrs["units"] = {**channel_units(df.columns), **self._extra_units}
-        df.attrs["status"] = self.status
-        return df
 
 
 def channel_units(columns) -> dict:

@@ -1,0 +1,124 @@
+"""The time-integration loop shared by the assembled models (HAWT and VAWT).
+
+A model subclass builds its Exudyn system in ``self.mbs`` and provides ``channels(time)``,
+``channel_units(columns)`` and optionally ``_before_step(t, h)`` (speed ramps, generator
+torque). :meth:`SimulationModel.run` then integrates, calls the user's ``on_step`` once per step
+(the place to update aerodynamic loads), records channels at a fixed output interval and
+returns them as a DataFrame; a run that diverges or is interrupted returns what it recorded,
+with ``df.attrs['status']`` saying why it stopped.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import exudyn as exu
+import pandas as pd
+
+
+class SimulationModel:
+    """Base of :class:`turbines.assembly.TurbineModel` and
+    :class:`turbines.vawt_assembly.VawtModel`."""
+
+    threads: int = 1
+    status: str = "built"
+
+    def _init_records(self):
+        self._records: list[dict] = []
+        self._extra_units: dict = {}
+
+    def settings(self, h: float, end: float, start: float = 0.0) -> exu.SimulationSettings:
+        """Generalized-alpha (spectral radius 0.8), modified Newton, sparse solver; steps of
+        ``h`` from ``start`` to ``end`` [s] (Exudyn integrates from ``startTime``, not from the
+        system's current time: a continued run must set it)."""
+        s = exu.SimulationSettings()
+        ti = s.timeIntegration
+        ti.startTime, ti.endTime = start, end
+        ti.numberOfSteps = max(1, int(round((end - start) / h)))
+        ti.generalizedAlpha.spectralRadius = 0.8
+        ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = 1e-6
+        ti.newton.absoluteTolerance = 1.0      # [N]: loads are 1e3..1e7 N
+        ti.verboseMode = 0
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        s.parallel.numberOfThreads = self.threads
+        s.solution.file.write = False
+        s.show.computationTime = False
+        s.show.statistics = False
+        return s
+
+    def _before_step(self, t: float, h: float) -> None:
+        """Model-specific work at the start of each step (ramps, generator torque)."""
+
+    def _before_run(self) -> None:
+        """Model-specific set-up before the first step of a run."""
+
+    def channels(self, time: float | None = None) -> dict:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def channel_units(self, columns) -> dict:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    @property
+    def time(self) -> float:
+        """Current simulated time [s]."""
+        return self.mbs.systemData.GetTime()
+
+    def run(self, duration: float, h: float = 0.01, on_step: Callable | None = None,
+            output_dt: float | None = None, progress: Callable | None = None,
+            extra_channels: Callable | None = None) -> pd.DataFrame:
+        """Simulate ``duration`` [s] more with step ``h`` [s] and return all records so far.
+
+        ``on_step(model, t)`` is called once per step before it, with the state of the step's
+        start and ``t`` its end time; ``extra_channels(model)`` returns a dict of further
+        channels as ``(value, unit)`` pairs, recorded with the model's own. Channels are
+        recorded every ``output_dt`` [s] (default ``max(h, 0.05)``); ``progress(t, end)`` is
+        called at each record. Successive runs continue from the current state.
+        """
+        if not duration > 0 or not h > 0:
+            raise ValueError(f"duration and h must be > 0 (got {duration}, {h})")
+        dt_out = output_dt or max(h, 0.05)
+        start = self.time
+        end = start + duration
+        self._next_out = start
+        if self._records and self._records[-1]["time"] >= start - 1e-9:
+            self._next_out = start + dt_out      # a continued run: its start is recorded
+        self._before_run()
+
+        def prestep(mbs, t):
+            self._before_step(t, h)
+            if on_step is not None:
+                on_step(self, t)
+            if t >= self._next_out - 1e-9:
+                # the pre-step hook sees the state of the step's start, t - h
+                self._records.append(self._record(extra_channels, t - h))
+                self._next_out += dt_out
+                if progress is not None:
+                    progress(t, end)
+            return True
+        self.mbs.SetPreStepUserFunction(prestep)
+        self.status = "completed"
+        try:
+            exu.SolveDynamic(self.mbs, self.settings(h, end, start), updateInitialValues=True)
+            if on_step is not None:       # loads for the final state, then record it
+                on_step(self, self.time)
+            self._records.append(self._record(extra_channels))
+        except exu.SolverError as exc:  # pragma: no cover - exercised by the runner tests
+            self.status = f"diverged at t = {self.time:.3f} s: {exc}"
+        except KeyboardInterrupt:  # pragma: no cover
+            self.status = f"interrupted at t = {self.time:.3f} s"
+        return self.results()
+
+    def _record(self, extra, time=None):
+        ch = self.channels(time)
+        if extra is not None:
+            for k, (v, unit) in extra(self).items():
+                ch[k] = v
+                self._extra_units[k] = unit
+        return ch
+
+    def results(self) -> pd.DataFrame:
+        """All records so far, units in ``df.attrs['units']``, ``df.attrs['status']``."""
+        df = pd.DataFrame(self._records)
+        df.attrs["units"] = {**self.channel_units(df.columns), **self._extra_units}
+        df.attrs["status"] = self.status
+        return df
