@@ -157,6 +157,37 @@ def _tributary(sections: SectionTable, arc: np.ndarray):
     return out
 
 
+def lumped_mass_properties(fe: BeamFE, lumps):
+    """(mass [kg], centre of mass (3,) [m], inertia (3,3) [kg m^2] about the body origin, body
+    axes) of the lumped masses of a beam FE (what a ``rigid`` body carries)."""
+    m = sum(l[0] for l in lumps)
+    com = sum(l[0] * (p + fe.frame[i] @ l[1]) for i, (l, p) in enumerate(zip(lumps,
+                                                                              fe.position))) / m
+    J = np.zeros((3, 3))
+    for i, (mi, d, ix, iy, seg) in enumerate(lumps):
+        R = fe.frame[i]
+        c = fe.position[i] + R @ d
+        Jsec = R @ np.diag([ix + seg, iy + seg, ix + iy]) @ R.T          # about the EC
+        dd = R @ d
+        Jsec = Jsec - mi * (dd @ dd * np.eye(3) - np.outer(dd, dd))       # -> about the CG
+        J += Jsec + mi * (c @ c * np.eye(3) - np.outer(c, c))
+    return m, com, J
+
+
+def _nearest(arc: np.ndarray, a: float) -> int:
+    return int(np.argmin(np.abs(np.asarray(arc) - a)))
+
+
+def _with_point_masses(lumps, arc, point_masses):
+    """Lumps with point masses (arc, mass) added at the nearest node's elastic centre."""
+    lumps = list(lumps)
+    for a, mp in point_masses:
+        i = _nearest(arc, a)
+        m, d, ix, iy, seg = lumps[i]
+        lumps[i] = (m + mp, d * m / (m + mp), ix, iy, seg)
+    return lumps
+
+
 class Body:
     """Common interface of the bodies; use :func:`add_blade` / :func:`add_tower` to create one.
 
@@ -210,6 +241,10 @@ class Body:
         """Global accelerations (n,3) [m/s^2] of the station points."""
         raise NotImplementedError  # pragma: no cover
 
+    def scale_damping(self, mbs, factor: float) -> None:
+        """Multiply the body's structural damping by ``factor`` (relative to as built; 1
+        restores it). Used to settle start-up transients quickly; no-op for rigid bodies."""
+
     def kinematics(self, mbs):
         """State fetched once per step for reuse (``kin=`` argument); None where a body has
         nothing to share."""
@@ -244,17 +279,7 @@ class RigidBody(Body):
 
     def __init__(self, mbs, fe: BeamFE, lumps, origin, rotation, stations, gravity, omega, centre):
         self.model = "rigid"
-        m = sum(l[0] for l in lumps)
-        com = sum(l[0] * (p + fe.frame[i] @ l[1]) for i, (l, p) in enumerate(zip(lumps,
-                                                                                  fe.position))) / m
-        J = np.zeros((3, 3))        # about the body origin (the root), body axes
-        for i, (mi, d, ix, iy, seg) in enumerate(lumps):
-            R = fe.frame[i]
-            c = fe.position[i] + R @ d
-            Jsec = R @ np.diag([ix + seg, iy + seg, ix + iy]) @ R.T          # about the EC
-            dd = R @ d
-            Jsec = Jsec - mi * (dd @ dd * np.eye(3) - np.outer(dd, dd))       # -> about the CG
-            J += Jsec + mi * (c @ c * np.eye(3) - np.outer(c, c))
+        m, com, J = lumped_mass_properties(fe, lumps)
         self.mass_kg, self.com, self.inertia = m, com, J
         self._lump_arc = fe.arc.copy()
         self._lump_mass = np.array([l[0] for l in lumps])
@@ -320,6 +345,12 @@ class RigidBody(Body):
 # ---------------------------------------------------------------------- node-based (beam, ancf)
 class _NodeChain(Body):
     """Stations interpolated between the nodes of a beam chain (rigid-body nodes)."""
+
+    _dampers: list = []      # (connector item, damping matrix as built)
+
+    def scale_damping(self, mbs, factor: float) -> None:
+        for item, D in self._dampers:
+            mbs.SetObjectParameter(item, "damping", factor * D)
 
     def _bind_stations(self, node_arc, stations):
         self._node_arc = np.asarray(node_arc)
@@ -401,10 +432,10 @@ class BeamBody(_NodeChain):
     """Geometrically exact beam (see module docstring)."""
 
     def __init__(self, mbs, node_pos, node_R, node_arc, sections, beta, stations, gravity,
-                 omega, centre, ancf=False):
+                 omega, centre, ancf=False, point_masses=()):
         self.model = "ancf" if ancf else "beam"
         self._node_ref = (node_pos, node_R)
-        lumps = _tributary(sections, node_arc)
+        lumps = _with_point_masses(_tributary(sections, node_arc), node_arc, point_masses)
         self.nodes = []
         for p, R in zip(node_pos, node_R):
             v0 = _cross(omega, p - centre)
@@ -423,6 +454,7 @@ class BeamBody(_NodeChain):
                 inertia=[J[0, 0], J[1, 1], J[2, 2], 0.0, 0.0, 0.0])))
             self.mass_kg += m
         markers = [mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=n)) for n in self.nodes]
+        self._dampers = []
         for e in range(len(self.nodes) - 1):
             s = np.linspace(node_arc[e], node_arc[e + 1], 9)
             avg = {k: np.mean([sections.at(x)[k] for x in s]) for k in
@@ -441,9 +473,9 @@ class BeamBody(_NodeChain):
             D = np.diag([beta["axial"] * avg["ea"], 0.0, 0.0, beta["torsion"] * avg["gj"],
                          beta["flap"] * avg["ei_x"], beta["edge"] * avg["ei_y"]]) / L
             D[1, 1] = D[2, 2] = 0.0
-            mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
+            self._dampers.append((mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
                 markerNumbers=[markers[e], markers[e + 1]], stiffness=np.zeros((6, 6)),
-                damping=D))
+                damping=D)), D))
         self.root_marker = markers[0]
         self.node_markers = markers
         if np.any(gravity):
@@ -475,6 +507,7 @@ class AncfBody(_NodeChain):
         node_R = np.array([R @ _beam_node_frame(f) for f in frames])
         node_pos = o + straight @ R.T
         self._node_ref = (node_pos, node_R)
+        self._dampers = []
         self.nodes = []
         for p, Rn in zip(node_pos, node_R):
             v0 = _cross(omega, p - centre)
@@ -502,9 +535,9 @@ class AncfBody(_NodeChain):
                 crossSectionPenaltyFactor=[1.0, 1.0, 1.0])))
             D = np.diag([beta["axial"] * avg["ea"], 0.0, 0.0, beta["torsion"] * avg["gj"],
                          beta["flap"] * avg["ei_x"], beta["edge"] * avg["ei_y"]]) / L
-            mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
+            self._dampers.append((mbs.AddObject(eii.ObjectConnectorRigidBodySpringDamper(
                 markerNumbers=[markers[e], markers[e + 1]], stiffness=np.zeros((6, 6)),
-                damping=D))
+                damping=D)), D))
         self.root_marker = markers[0]
         self.node_markers = markers
         lumps = _tributary(sections, arc)
@@ -700,6 +733,11 @@ class CmsBody(Body):
     def root_frame(self, mbs):
         return (_output(mbs, self.node, "Position"),
                 _output(mbs, self.node, "RotationMatrix").reshape(3, 3))
+
+    def scale_damping(self, mbs, factor: float) -> None:
+        c = exu.MatrixContainer()
+        c.SetWithDenseMatrix(factor * self.D_r, useDenseMatrix=True)
+        mbs.SetObjectParameter(self.body, "dampingMatrixReduced", c)
 
     def set_reference_speed(self, mbs, omega: float, KG_unit: np.ndarray):
         """Re-evaluate the geometric stiffness for rotor speed ``omega`` [rad/s]."""
@@ -941,10 +979,15 @@ def _damping_betas(fe: BeamFE, damping, families_of, n=16) -> dict:
 def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0, 0, 0),
               root_rotation=np.eye(3), stations: Stations | None = None, gravity=(0, 0, 0),
               angular_velocity=(0, 0, 0), rotation_centre=(0, 0, 0),
-              rotation_axis_body=None, rotation_point_body=None, betas=None) -> Body:
+              rotation_axis_body=None, rotation_point_body=None, betas=None,
+              point_masses=()) -> Body:
     """Add a blade body with its root frame at ``root_position`` [m] and orientation
     ``root_rotation`` (global <- blade root frame B, pitch included); attach it with a joint to
     ``body.root_marker``.
+
+    ``point_masses`` are (arc [m], mass [kg]) pairs rigidly attached on the elastic axis at the
+    FE / beam node nearest to the arc (e.g. the X-Rotor's secondary rotors); they enter the
+    mass matrix the modes are computed from, the rigid-body properties and the load recovery.
 
     ``angular_velocity`` [rad/s] and ``rotation_centre`` [m] (global) set an initial rigid
     rotation. For ``cms`` bodies the geometric stiffness is for rotation at
@@ -959,9 +1002,17 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     c = np.asarray(rotation_centre, float)
     stations = blade_stations(blade) if stations is None else stations
     model = options.model
+    if point_masses and model == "ancf":
+        raise DefinitionError("ancf blades take no point masses; use cms, beam or rigid", None,
+                              "point_masses", list(point_masses))
     fe = blade_fe(blade, options.fe_elements)
+    if point_masses:
+        fe = BeamFE(position=fe.position, frame=fe.frame, arc=fe.arc, sections=fe.sections,
+                    point_masses=[(_nearest(fe.arc, a), m, np.zeros(3), np.zeros((3, 3)))
+                                  for a, m in point_masses])
+    lumps = _with_point_masses(_tributary(fe.sections, fe.arc), fe.arc, point_masses)
     if model == "rigid":
-        return RigidBody(mbs, fe, _tributary(fe.sections, fe.arc), o, R, stations, g, w, c)
+        return RigidBody(mbs, fe, lumps, o, R, stations, g, w, c)
     if model == "cms":
         basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["blade"],
                                  static_loads=uniform_load_patterns(fe)
@@ -972,7 +1023,7 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
             point = R.T @ (c - o)
         KG, _ = fe.rotation_matrices(axis, point)
         KG_unit = basis.T @ KG @ basis
-        body = CmsBody(mbs, fe, _tributary(fe.sections, fe.arc), basis,
+        body = CmsBody(mbs, fe, lumps, basis,
                        _families_reduced(basis, blade_families(fe)), options.damping,
                        options.reference_speed_rad_s**2 * KG_unit, o, R, stations, g, w, c,
                        foreshortening=options.foreshortening)
@@ -987,7 +1038,8 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
                     frame=np.einsum("ij,njk->nik", R, stations.frame))
     if model == "beam":
         node_R = np.array([R @ _beam_node_frame(r) for r in nodes.r_ec])
-        body = BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c)
+        body = BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
+                        point_masses=point_masses)
     else:
         body = AncfBody(mbs, blade, arc, table, beta, o, R, glob, g, w, c)
     body.body_rotation_ref = R
@@ -1113,7 +1165,11 @@ class CmsBladeSet:
         self.bodies = bodies
         b0 = bodies[0]
         self.point, self.frames, self.u, self.r = b0._point, b0._frames, b0._u, b0._r
-        self._local = b0._local
+        n, _, nm = self.u.shape
+        # station shapes as 2D matrices: one matmul per step instead of einsums
+        self._U = self.u.reshape(3 * n, nm)
+        self._Rs = self.r.reshape(3 * n, nm)
+        self._fs = b0.foreshortening
 
     def kinematics(self, mbs):
         out = [[], [], [], [], [], []]
@@ -1129,21 +1185,28 @@ class CmsBladeSet:
     def states(self, mbs):
         """(position, rotation, velocity, angular_velocity) arrays (B, n, ...), global."""
         r, A, v, w, q, qd = self.kinematics(mbs)
-        local, rel_v = self._local(q, qd)                          # (B, n, 3) body axes
-        arm = np.einsum("bij,bnj->bni", A, local)
-        theta = np.einsum("nim,bm->bni", self.r, q)                 # body axes
-        rot = np.einsum("bij,bnjk->bnik", A, frames.rotation_from_vector(theta) @ self.frames)
-        vel = v[:, None] + _cross(w[:, None], arm) + np.einsum("bij,bnj->bni", A, rel_v)
-        angvel = w[:, None] + np.einsum("bij,bnj->bni", A, np.einsum("nim,bm->bni", self.r, qd))
+        B, n = len(q), len(self.point)
+        local = self.point + (q @ self._U.T).reshape(B, n, 3)        # body axes
+        rel_v = (qd @ self._U.T).reshape(B, n, 3)
+        if self._fs is not None:
+            dp, dv = self._fs(q, qd)
+            local, rel_v = local + dp, rel_v + dv
+        AT = A.transpose(0, 2, 1)
+        arm = local @ AT
+        theta = (q @ self._Rs.T).reshape(B, n, 3)
+        rot = A[:, None] @ (frames.rotation_from_vector(theta) @ self.frames)
+        vel = v[:, None] + _cross(w[:, None], arm) + rel_v @ AT
+        angvel = w[:, None] + (qd @ self._Rs.T).reshape(B, n, 3) @ AT
         self._cache = (r, A, q, arm)
         return r[:, None] + arm, rot, vel, angvel
 
     def apply_loads(self, mbs, force, moment):
         """force, moment (B, n, 3) global at the stations (uses the last :meth:`states`)."""
         r, A, q, arm = self._cache
-        F = np.einsum("bni,bij->bnj", force, A)                     # body axes
-        M = np.einsum("bni,bij->bnj", moment, A)
-        gen = np.einsum("nim,bni->bm", self.u, F) + np.einsum("nim,bni->bm", self.r, M)
+        B, n = force.shape[:2]
+        F = (force @ A).reshape(B, 3 * n)                           # body axes
+        M = (moment @ A).reshape(B, 3 * n)
+        gen = F @ self._U + M @ self._Rs
         total_f = force.sum(1)
         total_m = (_cross(arm, force) + moment).sum(1)
         for k, b in enumerate(self.bodies):
