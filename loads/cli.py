@@ -19,8 +19,16 @@ def _info(args) -> int:
         return 0
     if not args.turbine:
         raise SystemExit("flexrotor info: give a turbine name or path (or --list)")
-    summary = load_turbine(args.turbine, args.variant).summary()
+    defn = load_turbine(args.turbine, args.variant)
+    summary = defn.summary()
+    masses = None
+    if getattr(defn, "has_structure", False):
+        from turbines.vawt_assembly import rotor_mass_properties
+        masses = rotor_mass_properties(defn)
     if args.json:
+        if masses is not None:
+            summary["mass_properties"] = {"frames": masses.attrs["frames"],
+                                          "bodies": masses.reset_index().to_dict("records")}
         print(json.dumps(summary, indent=2))
         return 0
     units = {"_m": "m", "_kg": "kg", "_kgm": "kg m", "_w": "W"}
@@ -29,6 +37,11 @@ def _info(args) -> int:
         if isinstance(value, float):
             value = f"{value:,.6g}"
         print(f"{key:32s} {value} {unit}".rstrip())
+    if masses is not None:
+        import pandas as pd
+        print(f"\nmass properties [kg, m, kg m^2] ({masses.attrs['frames']}):")
+        with pd.option_context("display.width", 160, "display.float_format", "{:.4g}".format):
+            print(masses.to_string())
     return 0
 
 
@@ -156,6 +169,94 @@ def _steady(args) -> int:
     return 0
 
 
+def _vawt(turbine, variant):
+    defn = load_turbine(turbine, variant)
+    if defn.kind != "vawt":
+        raise DefinitionError("this command needs a vertical-axis turbine (kind: vawt)", None,
+                              "turbine", turbine)
+    return defn
+
+
+def _omega_law(defn, args):
+    """Rotor speed [rad/s] per wind speed: --omega constant, or --tsr on the largest radius."""
+    if args.tsr is not None:
+        if args.tsr <= 0:
+            raise SystemExit(f"flexrotor: --tsr must be > 0, got {args.tsr}")
+        return lambda w: args.tsr * w / defn.max_radius_m
+    if args.omega <= 0:
+        raise SystemExit(f"flexrotor: --omega must be > 0, got {args.omega}")
+    return lambda w: args.omega
+
+
+def _tables(args) -> int:
+    from aero.tables import streamtube_tables
+    defn = _vawt(args.turbine, args.variant)
+    tabs = streamtube_tables(defn, _range(args.wind, "--wind"), _omega_law(defn, args),
+                             n_azimuth=args.azimuth_points // 2)
+    path = tabs.write(args.out)
+    n = sum(len(t.arc) for t in tabs.groups.values())
+    print(f"wrote {path}: {n} load points per blade set, {len(next(iter(tabs.groups.values())).wind)}"
+          f" wind speeds, {args.azimuth_points} azimuths")
+    return 0
+
+
+def _torque(args) -> int:
+    from pathlib import Path
+
+    from aero.tables import read_load_tables
+    from .procedures import compare_blade_models
+    from .results import atomic_write_bytes, write_frame
+    defn = _vawt(args.turbine, args.variant)
+    tables = None
+    if args.table:
+        tables = read_load_tables(args.table, args.table_convention)
+    models = [m.strip() for m in args.blades.split(",") if m.strip()]
+    for m in models:
+        if m not in ("rigid", "cms", "beam"):
+            raise DefinitionError("unknown blade model; choose from rigid, cms, beam", None,
+                                  "--blades", m)
+
+    def progress(msg):
+        if not args.quiet:
+            print(msg, file=sys.stderr, flush=True)
+    table, results = compare_blade_models(
+        models, (args.variant,), progress=progress, turbine=args.turbine, wind=args.wind,
+        omega=args.omega, loads=args.loads, tables=tables, frame=args.frame, h=args.h,
+        max_revolutions=args.max_revolutions)
+    rows = [r.summary() for r in results.values()]
+    if args.out:
+        from .plots import speed_torque_plot, torque_azimuth_plot
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        write_frame(table, out / "comparison.csv")
+        for label, r in results.items():
+            tag = label.replace(" ", "_").replace("(", "").replace(")", "")
+            write_frame(r.torque_vs_azimuth, out / f"torque_vs_azimuth_{tag}.csv")
+            write_frame(r.imposed, out / f"imposed_{tag}.csv")
+            write_frame(r.free, out / f"free_{tag}.csv")
+        torque_azimuth_plot({k: (r.torque_vs_azimuth, r.mean_torque_nm)
+                             for k, r in results.items()}, out / "torque_vs_azimuth.png",
+                            title=f"{defn.name}, {args.wind:g} m/s, {args.omega:g} rad/s")
+        speed_torque_plot(results, out / "torque_speed_history.png")
+        atomic_write_bytes(out / "summary.json", json.dumps({"results": rows}, indent=2).encode())
+    if args.json:
+        print(json.dumps({"turbine": defn.name, "variant": defn.variant, "wind_m_s": args.wind,
+                          "omega_rad_s": args.omega, "results": rows}, indent=2))
+        return 0
+    print(f"{defn.name}{' (' + defn.variant + ')' if defn.variant else ''}: imposed-rotation "
+          f"torque extraction at {args.wind:g} m/s, {args.omega:g} rad/s, {args.loads} loads "
+          f"({args.frame} frame)")
+    print(f"{'blades':10s} {'Q [kN m]':>10s} {'P [kW]':>9s} {'dP [%]':>7s} {'w [rad/s]':>10s} "
+          f"{'ripple':>8s} {'revs':>5s} {'tip out up/low [m]':>19s}")
+    for _, r in table.iterrows():
+        print(f"{r['model']:10s} {r['mean_torque_Nm'] / 1e3:10.1f} {r['power_W'] / 1e3:9.1f} "
+              f"{r['power_change_pct']:7.2f} {r['mean_speed_rad_s']:10.5f} "
+              f"{r['speed_ripple_rad_s']:8.4f} {r['revolutions']:5.1f} "
+              f"{r['tip_out_upper_m']:9.2f} {r['tip_out_lower_m']:9.2f}"
+              f"{'' if r['converged'] else '  (not converged)'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flexrotor", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -202,6 +303,40 @@ def build_parser() -> argparse.ArgumentParser:
     camp.add_argument("-n", type=int, default=12, help="modes per speed")
     camp.add_argument("--out", required=True, help="output folder")
     camp.set_defaults(func=_campbell)
+
+    tab = sub.add_parser("tables", help="VAWT: azimuth x wind load tables from the streamtube "
+                                        "model (CSV, aero/tables.py format)")
+    tab.add_argument("turbine", help="shipped name or definition folder (kind: vawt)")
+    tab.add_argument("--variant")
+    tab.add_argument("--wind", default="4:25:1", help="wind speeds START:STOP:STEP [m/s]")
+    tab.add_argument("--omega", type=float, default=0.83, help="rotor speed [rad/s]")
+    tab.add_argument("--tsr", type=float, help="instead of --omega: tip-speed ratio on the "
+                                               "largest radius, omega = tsr V / R")
+    tab.add_argument("--azimuth-points", type=int, default=72, help="azimuths (even; 72 = 5 deg)")
+    tab.add_argument("--out", required=True, help="CSV file to write")
+    tab.set_defaults(func=_tables)
+
+    tq = sub.add_parser("torque", help="VAWT: D2.6 imposed-rotation torque extraction and "
+                                       "constant-torque check, per blade model")
+    tq.add_argument("turbine", help="shipped name or definition folder (kind: vawt)")
+    tq.add_argument("--variant", help="named variant, e.g. stiff")
+    tq.add_argument("--wind", type=float, default=12.5, help="wind speed [m/s]")
+    tq.add_argument("--omega", type=float, default=0.83, help="rotor speed [rad/s]")
+    tq.add_argument("--blades", default="rigid,cms", help="comma-separated: rigid, cms, beam")
+    tq.add_argument("--loads", choices=["tables", "streamtube"], default="tables")
+    tq.add_argument("--table", help="load-table CSV (default: generated from the streamtube "
+                                    "model for this wind and speed)")
+    tq.add_argument("--table-convention", choices=["flexrotor", "d26"], default="flexrotor",
+                    help="azimuth convention of --table")
+    tq.add_argument("--frame", choices=["deformed", "undeformed"], default="deformed",
+                    help="frame the tabulated loads act in")
+    tq.add_argument("--h", type=float, default=0.02, help="time step [s]")
+    tq.add_argument("--max-revolutions", type=int, default=40,
+                    help="limit of imposed revolutions while waiting for a periodic response")
+    tq.add_argument("--out", help="folder for histories, torque-vs-azimuth CSV and PNG figures")
+    tq.add_argument("--json", action="store_true")
+    tq.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+    tq.set_defaults(func=_torque)
     return parser
 
 

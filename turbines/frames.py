@@ -30,6 +30,28 @@ Frames (HAWT):
 ``ec`` (principal elastic axes)
     At the elastic centre, ``R_z(+theta_z)`` from ``c2`` (positive towards the suction side).
 
+Frames (VAWT, the X-Rotor; D2.6 seed 001):
+
+``global`` (G)
+    Origin on the rotor axis at ground level, z up, the free wind along +x (it comes from -x).
+``rotor`` (R, rotating)
+    ``R_GR = R_z(psi)``: the rotor azimuth psi is the angle from +x_G to the azimuth plane of
+    blade 1 (the vertical plane through the axis that holds the pitch axes), positive
+    counter-clockwise seen from above, which is the sense of rotation. Blade k of a group of
+    B sits at psi + k 2 pi / B. D2.6 measures the azimuth with the wind approaching from 90 deg
+    (its Figure 1, known from the caption only): ``azimuth_d26 = psi - 90 deg``
+    (:func:`d26_azimuth`), so that the upwind position psi = 180 deg is D2.6's 90 deg.
+``blade_root`` (B) of a VAWT blade
+    Origin at the pitch axis (25 % chord) of the root section; ``z_b`` along the straight pitch
+    axis to the tip, inclined by delta from the vertical (outward positive: the X-Rotor's upper
+    blades +30 deg, lower blades 135 deg); ``x_b`` along the direction of motion (leading edge
+    ahead) at pitch 0; ``y_b = z_b x x_b`` points inward (minus the outward section normal n of
+    :mod:`aero.vawt`). Pitch p (leading edge outward positive) is ``R_z(-p)``, as for the HAWT.
+    The c2 and ec frames of its sections follow from B exactly as for a HAWT blade.
+    D2.6 Table 2 gives blade mass properties in a root frame with Z along the blade and the
+    centre of mass at +Y chordwise; we read it as ``(X, Y, Z)_d26 = (y_b, -x_b, z_b)``
+    (:data:`D26_ROOT_IN_BLADE_ROOT`), i.e. Y towards the trailing edge.
+
 Shipped-data conversion: the FOCUS blade geometry file uses ``(x, y, z)_focus = (y_b, -x_b, z_b)``
 (:data:`FOCUS_TO_BLADE_ROOT`), checked against the report's tip prebend -4.5 m along ``y_b`` and
 its root twist of +16.7 deg (leading edge upwind).
@@ -127,13 +149,27 @@ def rotation_from_vector(theta) -> np.ndarray:
     matrix: I + skew(theta) stretches the frame by sqrt(1 + |theta|^2) (5 % at 18 deg of flap
     slope), which would scale every projection made in it."""
     theta = np.asarray(theta, dtype=float)
-    a = np.sqrt((theta * theta).sum(-1))[..., None, None]
-    K = skew(theta)
+    x, y, z = theta[..., 0], theta[..., 1], theta[..., 2]
+    a2 = x * x + y * y + z * z
+    a = np.sqrt(a2)
     small = a < 1e-6
     safe = np.where(small, 1.0, a)
-    s = np.where(small, 1.0 - a**2 / 6, np.sin(safe) / safe)
-    c = np.where(small, 0.5 - a**2 / 24, (1 - np.cos(safe)) / safe**2)
-    return np.eye(3) + s * K + c * (K @ K)
+    s = np.where(small, 1.0 - a2 / 6, np.sin(safe) / safe)
+    c = np.where(small, 0.5 - a2 / 24, (1 - np.cos(safe)) / safe**2)
+    # I + s K + c K^2 with K^2 = theta theta^T - a^2 I, written out (this runs every step)
+    d = 1.0 - c * a2
+    R = np.empty(theta.shape[:-1] + (3, 3))
+    cx, cy = c * x, c * y
+    R[..., 0, 0] = d + cx * x
+    R[..., 1, 1] = d + cy * y
+    R[..., 2, 2] = d + c * z * z
+    R[..., 0, 1] = cx * y - s * z
+    R[..., 1, 0] = cx * y + s * z
+    R[..., 0, 2] = cx * z + s * y
+    R[..., 2, 0] = cx * z - s * y
+    R[..., 1, 2] = cy * z - s * x
+    R[..., 2, 1] = cy * z + s * x
+    return R
 
 
 def cross_rows(a, b) -> np.ndarray:
@@ -163,3 +199,32 @@ def cross_rows(a, b) -> np.ndarray:
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     return out
+
+
+#: Columns: D2.6's blade-root axes X, Y, Z expressed in the VAWT blade-root frame B.
+D26_ROOT_IN_BLADE_ROOT = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rotor_in_global(azimuth: float) -> np.ndarray:
+    """R_GR of a VAWT rotor at azimuth psi [rad] (rotation about the vertical z)."""
+    return rot_z(azimuth)
+
+
+def d26_azimuth(azimuth):
+    """D2.6's azimuth [rad] (wind from 90 deg) of our azimuth psi [rad], wrapped to 0..2 pi."""
+    return np.mod(np.asarray(azimuth) - 0.5 * np.pi, 2 * np.pi)
+
+
+def vawt_blade_root_in_rotor(azimuth_offset: float, root_radius: float, root_height: float,
+                             inclination: float, pitch: float = 0.0):
+    """(R_RB, root origin in R) of a VAWT blade whose azimuth plane is ``azimuth_offset`` [rad]
+    from the rotor's x axis, root pitch point at ``root_radius`` / ``root_height`` [m],
+    inclination delta [rad] from the vertical (outward positive) and pitch [rad]."""
+    e_r = np.array([np.cos(azimuth_offset), np.sin(azimuth_offset), 0.0])
+    e_psi = np.array([-np.sin(azimuth_offset), np.cos(azimuth_offset), 0.0])
+    e_z = np.array([0.0, 0.0, 1.0])
+    z_b = np.sin(inclination) * e_r + np.cos(inclination) * e_z
+    x_b = e_psi
+    y_b = np.cross(z_b, x_b)
+    R = np.column_stack([x_b, y_b, z_b]) @ rot_z(-pitch)
+    return R, root_radius * e_r + root_height * e_z

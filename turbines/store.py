@@ -96,10 +96,11 @@ def _load_vawt(raw: Mapping, path: Path, variant: str | None):
         if variant not in variants:
             raise DefinitionError(f"unknown variant; available: {sorted(variants) or 'none'}",
                                   source, "variant", variant)
-        override = {k: v for k, v in variants[variant].items() if k != "description"}
-        for key, value in override.items():
-            data[key] = copy.deepcopy(value) if not isinstance(value, Mapping) or not isinstance(
-                data.get(key), Mapping) else {**data[key], **value}
+        override = variants[variant]
+        if not isinstance(override, Mapping):
+            raise DefinitionError("expected a mapping", source, f"variants.{variant}", override)
+        override = {k: v for k, v in override.items() if k != "description"}
+        data = _merge(data, override, f"variants.{variant}", source, top=False)
         data["variant"] = variant
     return build_vawt(data, path.parent, source, tuple(sorted(variants)))
 

@@ -27,18 +27,28 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .definition import Polar, _check_keys, _number
+from .definition import Blade, Polar, _check_keys, _inertia, _number, _vector
 from .errors import DefinitionError
 
 AIRFOILS = Path(__file__).parent / "data" / "airfoils"
 SHAPES = ("h-rotor", "straight-circular-straight", "coned", "curve")
 
 
+@dataclass(frozen=True)
+class PointMass:
+    """A point mass on a blade: ``arc_m`` from the root along the blade [m], ``mass_kg``."""
+
+    arc_m: float
+    mass_kg: float
+
+
 @dataclass(frozen=True, eq=False)
 class BladeGroup:
     """Identical blades: ``count``, ``curve`` (k,2) of (r, z) [m] from root to tip, ``chord_m``
     (k,) along the curve [m], ``pitch_deg``, ``polars`` (tables at several Reynolds numbers),
-    ``shape`` (the YAML mapping)."""
+    ``shape`` (the YAML mapping), ``name``; with a structure: ``blade`` (a :class:`Blade` whose
+    root frame is the group's blade-root frame, see :mod:`turbines.frames`), ``point_masses``
+    and the number of aerodynamic ``load_points``."""
 
     count: int
     curve: np.ndarray
@@ -46,10 +56,36 @@ class BladeGroup:
     pitch_deg: float
     polars: tuple[Polar, ...]
     shape: dict
+    name: str = ""
+    blade: Blade | None = None
+    point_masses: tuple[PointMass, ...] = ()
+    load_points: int = 0
 
     @property
     def length_m(self) -> float:
         return float(np.sum(np.linalg.norm(np.diff(self.curve, axis=0), axis=1)))
+
+    @property
+    def root(self) -> np.ndarray:
+        """(r, z) of the blade root [m]."""
+        return self.curve[0]
+
+    @property
+    def inclination_rad(self) -> float:
+        """Angle of a straight blade from the vertical, outward positive [rad] (root to tip)."""
+        d = self.curve[-1] - self.curve[0]
+        return float(np.arctan2(d[0], d[1]))
+
+
+@dataclass(frozen=True, eq=False)
+class CentralBody:
+    """Rigid tower and cross arm: ``mass_kg``, ``cg_m`` (3,) and ``inertia_kgm2`` (3,3) at the
+    CG, both in the rotor frame (see :mod:`turbines.frames`: origin on the axis at ground
+    level, z up, x towards the roots of blade 1 of each group)."""
+
+    mass_kg: float
+    cg_m: np.ndarray
+    inertia_kgm2: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +100,18 @@ class VawtDefinition:
     variant: str | None = None
     variants: tuple[str, ...] = ()
     kind: str = "vawt"
+    central_body: CentralBody | None = None
+    gravity_m_s2: float = 9.81
+
+    @property
+    def has_structure(self) -> bool:
+        return self.central_body is not None and all(g.blade is not None for g in self.groups)
+
+    def group(self, name: str) -> BladeGroup:
+        for g in self.groups:
+            if g.name == name:
+                return g
+        raise KeyError(f"no blade group {name!r}; groups: {[g.name for g in self.groups]}")
 
     @property
     def max_radius_m(self) -> float:
@@ -184,9 +232,70 @@ def _polars(spec: Any, folder: Path, where: str, source: str):
     return load_polar_set(path)
 
 
+def _structure(spec: Any, groups: list, folder: Path, source: str):
+    """Parse ``structure:``: the central body and, per blade group (by name), the structure
+    table, point masses and load points. Returns (central body, gravity, updated groups)."""
+    import dataclasses
+
+    from . import schema
+    from .tables import read_table
+    _check_keys(spec, {"central_body", "blades", "gravity_m_s2"}, {"central_body", "blades"},
+                "structure", source)
+    cb = spec["central_body"]
+    w = "structure.central_body"
+    _check_keys(cb, {"mass_kg", "cg_m", "inertia_kgm2", "description"},
+                {"mass_kg", "cg_m", "inertia_kgm2"}, w, source)
+    central = CentralBody(mass_kg=_number(cb["mass_kg"], f"{w}.mass_kg", source, "positive"),
+                          cg_m=_vector(cb["cg_m"], 3, f"{w}.cg_m", source),
+                          inertia_kgm2=_inertia(cb["inertia_kgm2"], f"{w}.inertia_kgm2", source))
+    gravity = _number(spec.get("gravity_m_s2", 9.81), "structure.gravity_m_s2", source, "nonneg")
+    blades = spec["blades"]
+    names = [g.name for g in groups]
+    _check_keys(blades, set(names), set(names), "structure.blades", source)
+    out = []
+    for g in groups:
+        w = f"structure.blades.{g.name}"
+        b = blades[g.name]
+        _check_keys(b, {"structure", "load_points", "point_masses"}, {"structure", "load_points"},
+                    w, source)
+        if g.shape.get("type") not in ("coned", "h-rotor"):
+            raise DefinitionError("a structural blade must be straight (shape coned or h-rotor)",
+                                  source, f"{w}", g.shape.get("type"))
+        if not isinstance(b["structure"], str):
+            raise DefinitionError("expected the path of a structure CSV", source,
+                                  f"{w}.structure", b["structure"])
+        table = read_table(folder / b["structure"], schema.BLADE_STRUCTURE)
+        L = g.length_m
+        if abs(float(table["r_m"].iloc[-1]) - L) > 1e-6 * L:
+            raise DefinitionError(f"structure must end at the blade length {L:.6g} m",
+                                  str(folder / b["structure"]), "r_m", float(table["r_m"].iloc[-1]))
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g.curve, axis=0), axis=1))])
+        k = np.linspace(0, len(arc) - 1, 41).round().astype(int)
+        import pandas as pd
+        thick = float(np.mean([p.rel_thickness_pct for p in g.polars]))
+        geometry = pd.DataFrame({"z_m": arc[k], "chord_m": g.chord_m[k], "twist_deg": 0.0,
+                                 "rel_thickness_pct": thick, "x_pa": 0.25, "prebend_m": 0.0,
+                                 "presweep_m": 0.0})
+        pms = []
+        for i, pm in enumerate(b.get("point_masses") or []):
+            wp = f"{w}.point_masses[{i}]"
+            _check_keys(pm, {"arc_m", "mass_kg", "description"}, {"arc_m", "mass_kg"}, wp, source)
+            a = _number(pm["arc_m"], f"{wp}.arc_m", source, "nonneg")
+            if a > L + 1e-9:
+                raise DefinitionError(f"beyond the blade length {L:.6g} m", source, f"{wp}.arc_m", a)
+            pms.append(PointMass(a, _number(pm["mass_kg"], f"{wp}.mass_kg", source, "positive")))
+        out.append(dataclasses.replace(
+            g, blade=Blade(structure=table, geometry=geometry, polars=g.polars),
+            point_masses=tuple(pms),
+            load_points=_number(b["load_points"], f"{w}.load_points", source, "positive",
+                                integer=True)))
+    return central, gravity, out
+
+
 def build_vawt(data: Mapping, folder: Path, source: str, variants=()) -> VawtDefinition:
     _check_keys(data, {"format_version", "name", "kind", "description", "rotor", "blades",
-                       "variants", "variant"}, {"name", "rotor", "blades"}, "", source)
+                       "variants", "variant", "structure"}, {"name", "rotor", "blades"}, "",
+                source)
     rotor = data["rotor"]
     _check_keys(rotor, {"rotor_speed_rpm", "air_density_kg_m3"}, {"rotor_speed_rpm"}, "rotor",
                 source)
@@ -196,20 +305,31 @@ def build_vawt(data: Mapping, folder: Path, source: str, variants=()) -> VawtDef
         raise DefinitionError("expected a list of blade groups", source, "blades", blades)
     for i, g in enumerate(blades):
         w = f"blades[{i}]"
-        _check_keys(g, {"count", "shape", "chord_m", "pitch_deg", "polars"},
+        _check_keys(g, {"name", "count", "shape", "chord_m", "pitch_deg", "polars"},
                     {"count", "shape", "chord_m", "polars"}, w, source)
         if not isinstance(g["shape"], Mapping):
             raise DefinitionError("expected a mapping", source, f"{w}.shape", g["shape"])
+        name = g.get("name", f"group{i + 1}")
+        if not isinstance(name, str) or not name:
+            raise DefinitionError("expected a non-empty string", source, f"{w}.name", name)
         curve = shape_curve(g["shape"], folder, f"{w}.shape", source)
         groups.append(BladeGroup(
             count=_number(g["count"], f"{w}.count", source, "positive", integer=True),
             curve=curve, chord_m=_chord(g["chord_m"], curve, f"{w}.chord_m", source),
             pitch_deg=_number(g.get("pitch_deg", 0.0), f"{w}.pitch_deg", source),
-            polars=_polars(g["polars"], folder, f"{w}.polars", source), shape=dict(g["shape"])))
+            polars=_polars(g["polars"], folder, f"{w}.polars", source), shape=dict(g["shape"]),
+            name=name))
+    names = [g.name for g in groups]
+    if len(set(names)) != len(names):
+        raise DefinitionError("blade group names must be unique", source, "blades", names)
+    central, gravity = None, 9.81
+    if "structure" in data:
+        central, gravity, groups = _structure(data["structure"], groups, folder, source)
     return VawtDefinition(
         name=str(data["name"]), description=str(data.get("description", "")),
         rotor_speed_rpm=_number(rotor["rotor_speed_rpm"], "rotor.rotor_speed_rpm", source,
                                 "nonneg"),
         air_density_kg_m3=_number(rotor.get("air_density_kg_m3", 1.225),
                                   "rotor.air_density_kg_m3", source, "positive"),
-        groups=tuple(groups), variant=data.get("variant"), variants=tuple(variants))
+        groups=tuple(groups), variant=data.get("variant"), variants=tuple(variants),
+        central_body=central, gravity_m_s2=gravity)

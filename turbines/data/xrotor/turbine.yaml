@@ -1,25 +1,48 @@
-# X-Rotor primary rotor (assumed reference geometry; no public geometry exists). Aerodynamic
-# geometry only so far: the structure (central rigid body, blade masses calibrated to D2.6
-# Tables 1-2, thin-walled section stiffness, secondary-rotor masses) is issue 7's. See NOTE.md.
+# X-Rotor primary rotor (assumed reference geometry; no public geometry exists). Every
+# assumption is listed in NOTE.md; the blade structure tables come from tools/derive_xrotor.py.
 format_version: 1
 name: xrotor
 kind: vawt
 description: >-
   X-Rotor primary rotor: two upper blades (105 m, 30 deg outward) and two lower blades (70 m,
-  45 deg outward and downward) on a cross arm, roots 20 m from the axis; NACA 0018.
+  45 deg outward and downward) on a cross arm, roots 20 m from the axis; NACA 0018; rigid tower
+  and cross arm; secondary rotors as 10 t point masses at the lower blade tips.
 rotor:
   rotor_speed_rpm: 7.926       # 0.83 rad/s, the D2.6 load case
   air_density_kg_m3: 1.225
 blades:
-  - count: 2                   # upper blades
+  - name: upper
+    count: 2
     shape: {type: coned, root_radius_m: 20.0, root_height_m: 70.0, length_m: 105.0,
             inclination_deg: 30.0}
     chord_m: {root_m: 7.0, tip_m: 3.5}
     pitch_deg: 0.0
     polars: airfoil:naca0018
-  - count: 2                   # lower blades
+  - name: lower
+    count: 2
     shape: {type: coned, root_radius_m: 20.0, root_height_m: 70.0, length_m: 70.0,
             inclination_deg: 135.0}
-    chord_m: {root_m: 6.0, tip_m: 3.0}
+    chord_m: {root_m: 9.0, tip_m: 4.5}
     pitch_deg: 0.0
     polars: airfoil:naca0018
+structure:
+  gravity_m_s2: 9.81
+  central_body:                # D2.6 Table 1; CG on the axis at the cross-arm height
+    description: tower and cross arm, rigid, steel
+    mass_kg: 755000.0
+    cg_m: [0.0, 0.0, 70.0]
+    inertia_kgm2: [96.8e+6, 89.4e+6, 7.9e+6]
+  blades:
+    upper: {structure: upper/structure.csv, load_points: 72}
+    lower:
+      structure: lower/structure.csv
+      load_points: 67
+      point_masses:
+        - {arc_m: 70.0, mass_kg: 10000.0, description: secondary rotor (dead weight)}
+variants:
+  stiff:
+    description: both bending stiffnesses of every blade times three (D2.6 conclusion)
+    structure:
+      blades:
+        upper: {structure: upper-stiff/structure.csv}
+        lower: {structure: lower-stiff/structure.csv}

@@ -1,0 +1,255 @@
+"""X-Rotor structure: thin-walled section model, derived blade data, mass properties against
+D2.6 Tables 1-2, frames, point masses, and the free rotor's dynamics."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from turbines import frames, load_turbine
+from turbines.bodies import BodyOptions
+from turbines.errors import DefinitionError
+from turbines.thin_walled import D26_MATERIALS, Wall, section_properties
+
+ROOT = Path(__file__).resolve().parents[1]
+#: D2.6 Table 2 (root frame at 25 % chord) and Table 1
+TABLE2 = {"upper": dict(mass=40500.0, cg_y=0.7, cg_z=36.4, ixx=81.5e6, iyy=81.4e6),
+          "lower": dict(mass=23384.0, cg_y=1.4, cg_z=27.0, ixx=25.1e6, iyy=24.8e6)}
+TABLE1 = dict(mass=755000.0, ixx=96.8e6, iyy=89.4e6, izz=7.9e6)
+
+
+@pytest.fixture(scope="module")
+def xrotor():
+    return load_turbine("xrotor")
+
+
+# ---------------------------------------------------------------- thin-walled sections
+def _polygon(points, t, mat, cell=0):
+    n = len(points)
+    return [Wall(tuple(points[i]), tuple(points[(i + 1) % n]), t, mat, (cell,)) for i in range(n)]
+
+
+def test_thin_walled_tube_closed_form():
+    R, t, m = 1.2, 0.01, D26_MATERIALS["triax"]
+    th = np.linspace(0, 2 * np.pi, 721)[:-1]
+    p = section_properties(_polygon(np.c_[R * np.cos(th), R * np.sin(th)], t, m),
+                           [np.pi * R**2])
+    assert p.ea == pytest.approx(2 * np.pi * R * t * m.e11_pa, rel=1e-4)
+    assert p.ei_chord == pytest.approx(np.pi * R**3 * t * m.e11_pa, rel=1e-4)
+    assert p.gj == pytest.approx(2 * np.pi * R**3 * t * m.g12_pa, rel=1e-4)   # Bredt
+    assert p.mass == pytest.approx(2 * np.pi * R * t * m.density_kg_m3, rel=1e-4)
+    assert p.ri_chord == pytest.approx(R / np.sqrt(2), rel=1e-4)
+
+
+def test_thin_walled_two_cell_box():
+    """A symmetric box split by a middle web: by symmetry the web carries no torsional shear
+    flow, so GJ equals the one-cell Bredt value 4 A^2 G / oint ds/t; EI of the flanges is
+    E t b (h/2)^2 * 2 plus the webs' E t h^3 / 12."""
+    b, h, t = 2.0, 0.6, 0.02
+    m = D26_MATERIALS["uni_cf"]
+    w = [Wall((0, -h / 2), (b / 2, -h / 2), t, m, (0,)), Wall((b / 2, -h / 2), (b, -h / 2), t, m, (1,)),
+         Wall((b, -h / 2), (b, h / 2), t, m, (1,)), Wall((b, h / 2), (b / 2, h / 2), t, m, (1,)),
+         Wall((b / 2, h / 2), (0, h / 2), t, m, (0,)), Wall((0, h / 2), (0, -h / 2), t, m, (0,)),
+         Wall((b / 2, -h / 2), (b / 2, h / 2), t, m, (0, 1))]
+    p = section_properties(w, [b * h / 2, b * h / 2])
+    gj_bredt = 4 * (b * h) ** 2 * m.g12_pa / (2 * (b + h) / t)
+    assert p.gj == pytest.approx(gj_bredt, rel=1e-9)
+    ei = m.e11_pa * (2 * t * b * (h / 2) ** 2 + 3 * t * h**3 / 12)
+    assert p.ei_chord == pytest.approx(ei, rel=1e-9)
+    assert p.elastic_centre[0] == pytest.approx(b / 2, abs=1e-12)
+
+
+def test_thin_walled_rejects_bad_wall():
+    with pytest.raises(ValueError, match="thickness"):
+        section_properties([Wall((0, 0), (1, 0), -0.01, D26_MATERIALS["biax"])])
+
+
+# ---------------------------------------------------------------- derived data
+def test_derive_xrotor_reproduces_committed_files(tmp_path):
+    subprocess.run([sys.executable, str(ROOT / "tools/derive_xrotor.py"), str(tmp_path)],
+                   check=True, capture_output=True)
+    for blade in ("upper", "lower", "upper-stiff", "lower-stiff"):
+        new = (tmp_path / blade / "structure.csv").read_bytes()
+        assert new == (ROOT / "turbines/data/xrotor" / blade / "structure.csv").read_bytes()
+
+
+def test_stiff_variant_triples_bending_only(xrotor):
+    stiff = load_turbine("xrotor", "stiff")
+    for g, s in zip(xrotor.groups, stiff.groups):
+        a, b = g.blade.structure, s.blade.structure
+        np.testing.assert_allclose(b["ei_flap_nm2"], 3 * a["ei_flap_nm2"], rtol=1e-6)
+        np.testing.assert_allclose(b["ei_edge_nm2"], 3 * a["ei_edge_nm2"], rtol=1e-6)
+        for col in ("mass_kg_m", "gj_nm2", "ea_n", "x_m_m"):
+            np.testing.assert_array_equal(b[col], a[col])
+        assert s.load_points == g.load_points and s.point_masses == g.point_masses
+
+
+def _table2_from_csv(group):
+    """Mass properties about the root in D2.6 axes, integrated in the test from the structure
+    CSV alone: Y = chordwise distance behind the pitch axis (25 % chord), Z along the blade."""
+    st, geo = group.blade.structure, group.blade.geometry
+    s = np.linspace(0, group.length_m, 4001)
+    f = {c: np.interp(s, st["r_m"], st[c]) for c in st.columns}
+    c = np.interp(s, geo["z_m"], geo["chord_m"])
+    m = f["mass_kg_m"]
+    # c2 offsets x_* are from half chord towards the leading edge; Y from the pitch axis
+    # (25 % chord) towards the trailing edge: Y = 0.25 c - x
+    y_m = 0.25 * c - f["x_m_m"]
+    y_e = 0.25 * c - f["x_e_m"]
+    # int Y^2 dm per length: rotary inertia about the normal axis at the elastic centre,
+    # moved to the pitch axis (the mass centre sits y_m - y_e behind the elastic centre)
+    y2 = m * (f["ri_y_m"] ** 2 + 2 * y_e * (y_m - y_e) + y_e**2)
+    M = np.trapezoid(m, s)
+    return dict(mass=M, cg_y=np.trapezoid(m * y_m, s) / M, cg_z=np.trapezoid(m * s, s) / M,
+                ixx=np.trapezoid(m * s**2 + y2, s),
+                iyy=np.trapezoid(m * s**2 + m * f["ri_x_m"] ** 2, s))
+
+
+@pytest.mark.parametrize("name", ["upper", "lower"])
+def test_blade_mass_properties_match_d26_table2(xrotor, name):
+    """Each blade reproduces D2.6 Table 2 within 2 % (mass, CG along and behind the pitch
+    axis, Ixx; Iyy too), both integrated here from the CSV and as the Exudyn bodies carry it."""
+    from turbines.vawt_assembly import rotor_mass_properties
+    ref = TABLE2[name]
+    mine = _table2_from_csv(xrotor.group(name))
+    model = rotor_mass_properties(xrotor).loc[f"{name}1"]
+    for key, col in (("mass", "mass_kg"), ("cg_y", "cg_y_m"), ("cg_z", "cg_z_m"),
+                     ("ixx", "Ixx_kgm2"), ("iyy", "Iyy_kgm2")):
+        assert mine[key] == pytest.approx(ref[key], rel=0.02), key
+        assert model[col] == pytest.approx(ref[key], rel=0.02), col
+        assert model[col] == pytest.approx(mine[key], rel=0.005), col     # two integrations
+    assert abs(model["cg_x_m"]) < 1e-9
+
+
+def test_rotor_mass_properties_and_central_body(xrotor):
+    from turbines.vawt_assembly import rotor_mass_properties
+    df = rotor_mass_properties(xrotor)
+    cb = df.loc["central body"]
+    assert cb["mass_kg"] == TABLE1["mass"]
+    assert (cb["Ixx_kgm2"], cb["Iyy_kgm2"], cb["Izz_kgm2"]) == (TABLE1["ixx"], TABLE1["iyy"],
+                                                               TABLE1["izz"])
+    total = TABLE1["mass"] + 2 * (40500 + 23384 + 10000)
+    assert df.loc["rotor", "mass_kg"] == pytest.approx(total, rel=1e-3)
+    # polar inertia about the axis, by hand: central body + every blade's and point mass's
+    # own Izz-equivalent from the lumped model's parts (parallel-axis in the test)
+    izz = TABLE1["izz"]
+    for name in ("upper", "lower"):
+        g = xrotor.group(name)
+        R, o = frames.vawt_blade_root_in_rotor(0.0, 20.0, 70.0, g.inclination_rad)
+        row = df.loc[f"{name}1"]
+        T = frames.D26_ROOT_IN_BLADE_ROOT
+        c_b = T @ np.array([row["cg_x_m"], row["cg_y_m"], row["cg_z_m"]])
+        J26 = np.array([[row["Ixx_kgm2"], -row["Ixy_kgm2"], -row["Ixz_kgm2"]],
+                        [-row["Ixy_kgm2"], row["Iyy_kgm2"], -row["Iyz_kgm2"]],
+                        [-row["Ixz_kgm2"], -row["Iyz_kgm2"], row["Izz_kgm2"]]])
+        J_root = R @ T @ J26 @ T.T @ R.T
+        m, c = row["mass_kg"], R @ c_b
+        J_cg = J_root - m * (c @ c * np.eye(3) - np.outer(c, c))
+        cr = o + c
+        izz += 2 * (J_cg[2, 2] + m * (cr[0] ** 2 + cr[1] ** 2))
+        tip = o + R @ np.array([0.0, 0.0, g.length_m])
+        izz += 2 * sum(p.mass_kg for p in g.point_masses) * (tip[0] ** 2 + tip[1] ** 2)
+    assert df.loc["rotor", "Izz_kgm2"] == pytest.approx(izz, rel=0.005)
+
+
+def test_cli_info_prints_mass_properties():
+    from loads.cli import main
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["info", "xrotor"]) == 0
+    text = buf.getvalue()
+    assert "upper1" in text and "central body" in text and "rotor" in text
+
+
+# ---------------------------------------------------------------- frames
+def test_vawt_blade_root_frames():
+    up, o = frames.vawt_blade_root_in_rotor(0.0, 20.0, 70.0, np.radians(30.0))
+    np.testing.assert_allclose(up.T @ up, np.eye(3), atol=1e-12)
+    assert np.linalg.det(up) == pytest.approx(1.0)
+    np.testing.assert_allclose(up[:, 2], [0.5, 0.0, np.sqrt(3) / 2], atol=1e-12)  # up, outward
+    np.testing.assert_allclose(up[:, 0], [0.0, 1.0, 0.0], atol=1e-12)   # direction of motion
+    np.testing.assert_allclose(o, [20.0, 0.0, 70.0])
+    low, _ = frames.vawt_blade_root_in_rotor(np.pi, 20.0, 70.0, np.radians(135.0))
+    np.testing.assert_allclose(low[:, 2], [-np.sqrt(0.5), 0.0, -np.sqrt(0.5)], atol=1e-12)
+    # pitch: positive turns the leading edge outward (towards n = x_b x z_b at pitch 0)
+    p, _ = frames.vawt_blade_root_in_rotor(0.0, 20.0, 70.0, np.radians(30.0), np.radians(5))
+    n = np.cross(up[:, 0], up[:, 2])
+    assert p[:, 0] @ n == pytest.approx(np.sin(np.radians(5)))
+    assert np.degrees(frames.d26_azimuth(np.pi)) == pytest.approx(90.0)   # upwind = D2.6 90 deg
+
+
+# ---------------------------------------------------------------- definition errors
+def _copy(tmp_path):
+    dst = tmp_path / "xr"
+    shutil.copytree(ROOT / "turbines/data/xrotor", dst)
+    return dst
+
+
+def test_structure_errors_name_the_field(tmp_path):
+    import yaml
+    dst = _copy(tmp_path)
+    raw = yaml.safe_load((dst / "turbine.yaml").read_text())
+    bad = dict(raw)
+    bad["structure"] = {**raw["structure"], "blades": {**raw["structure"]["blades"]}}
+    bad["structure"]["blades"]["lower"] = {**raw["structure"]["blades"]["lower"],
+                                           "point_masses": [{"arc_m": 80.0, "mass_kg": 1.0}]}
+    (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
+    with pytest.raises(DefinitionError, match=r"point_masses\[0\].arc_m.*beyond"):
+        load_turbine(dst)
+    bad["structure"]["blades"]["lower"] = {"structure": "missing.csv", "load_points": 67}
+    (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
+    with pytest.raises(DefinitionError, match="missing.csv"):
+        load_turbine(dst)
+    bad["structure"]["blades"] = {"upper": raw["structure"]["blades"]["upper"]}
+    (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
+    with pytest.raises(DefinitionError, match="structure.blades.lower"):
+        load_turbine(dst)
+    bad["structure"] = {**raw["structure"], "central_body": {**raw["structure"]["central_body"],
+                                                             "mass_kg": -5.0}}
+    (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
+    with pytest.raises(DefinitionError, match="central_body.mass_kg"):
+        load_turbine(dst)
+
+
+# ---------------------------------------------------------------- dynamics of the rotor
+def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
+    """Rigid blades, no gravity, no aerodynamics. During the smooth imposed ramp the drive
+    torque is -J dw/dt; at constant speed it vanishes; released with a constant resistant
+    torque Q the rotor decelerates at Q / J. J is the polar inertia of the mass-property
+    table (which the test above checks by hand)."""
+    from turbines.vawt_assembly import VawtModel, VawtOptions, rotor_mass_properties
+    J = rotor_mass_properties(xrotor).loc["rotor", "Izz_kgm2"]
+    m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), gravity=False,
+                                      ramp_s=4.0))
+    df = m.run(6.0, h=0.01, output_dt=0.01)
+    t, w, q = df["time"].to_numpy(), df["rotorSpeed"].to_numpy(), df["rotorTorque"].to_numpy()
+    mid = (t > 0.5) & (t < 3.5)
+    wdot = np.gradient(w, t)
+    np.testing.assert_allclose(q[mid], -J * wdot[mid], rtol=0.01, atol=1e-3 * J * wdot.max())
+    assert np.abs(q[t > 5.0]).max() < 1e-3 * J * wdot.max()
+    assert w[-1] == pytest.approx(0.83, rel=1e-9)
+    Q = 2.0e6
+    m.release(Q)
+    df = m.run(3.0, h=0.01, output_dt=0.01)
+    free = df[df["imposed"] == 0]
+    assert (free["rotorTorque"] == Q).all()
+    slope = np.polyfit(free["time"], free["rotorSpeed"], 1)[0]
+    assert slope == pytest.approx(-Q / J, rel=1e-3)
+
+
+@pytest.mark.parametrize("model", ["rigid", "cms", "beam"])
+def test_point_mass_enters_every_blade_model(xrotor, model):
+    """The secondary-rotor mass on the lower blades is in the Exudyn bodies: the mass each
+    body reports includes it."""
+    from turbines.bodies import add_blade
+    import exudyn as exu
+    g = xrotor.group("lower")
+    mbs = exu.SystemContainer().AddSystem()
+    b = add_blade(mbs, g.blade, BodyOptions(model=model), point_masses=[(70.0, 10000.0)])
+    b0 = add_blade(mbs, g.blade, BodyOptions(model=model))
+    assert b.mass_kg - b0.mass_kg == pytest.approx(10000.0, rel=1e-9)

@@ -1,0 +1,456 @@
+"""A vertical-axis rotor in Exudyn: the X-Rotor primary rotor of D2.6 (seed 001).
+
+One rigid central body (tower and cross arm) turns about the vertical axis on a revolute joint
+to the ground; every blade of every group is clamped at its root to the central body (pitch
+fixed per group); point masses (secondary rotors) sit on the blades. Blade models are chosen by
+name (:mod:`turbines.bodies`). The rotor degree of freedom is either imposed (a velocity-level
+constraint holds the speed; its reaction is the rotor torque) or free against a resistant
+torque, and can be switched between the two during a run (D2.6's procedure).
+
+Frames: :mod:`turbines.frames` (global: z up, wind along +x; rotor azimuth psi from +x,
+counter-clockwise seen from above; VAWT blade-root frames). Arrays in and out are global.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+import pandas as pd
+
+from . import frames
+from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade,
+                     blade_stations)
+from .errors import DefinitionError
+from .simulation import SimulationModel
+from .vawt_definition import VawtDefinition
+
+
+@dataclass(frozen=True)
+class VawtOptions:
+    """How to build the rotor model.
+
+    ``blade`` : body model of every blade (``rigid``, ``cms``, ``beam``).
+    ``omega_rad_s`` : imposed (or initial) rotor speed [rad/s].
+    ``imposed`` : start with the speed imposed by a constraint (False: free rotor with
+        ``resistant_torque_nm``).
+    ``ramp_s`` : smooth speed ramp from rest over this time [s] (imposed only); 0 starts at speed.
+    ``azimuth_deg`` : initial rotor azimuth psi [deg].
+    ``load_points`` : per group name, the number of equal strips (load points at their centres
+        on the pitch axis, 25 % chord); default the definition's (72 upper, 67 lower).
+    """
+
+    blade: BodyOptions = field(default_factory=lambda: BodyOptions(model="cms"))
+    omega_rad_s: float = 0.83
+    imposed: bool = True
+    ramp_s: float = 0.0
+    resistant_torque_nm: float = 0.0
+    azimuth_deg: float = 0.0
+    gravity: bool = True
+    load_points: dict | None = None
+    threads: int = 1
+
+    def __post_init__(self):
+        for name in ("omega_rad_s", "ramp_s"):
+            v = getattr(self, name)
+            if not np.isfinite(v) or v < 0:
+                raise DefinitionError("must be a finite number >= 0", None, name, v)
+        if self.blade.model == "ancf":
+            raise DefinitionError("ancf blades cannot be time-integrated (Exudyn 1.13); use "
+                                  "rigid, cms or beam", None, "blade.model", "ancf")
+
+
+@dataclass(frozen=True)
+class BladeInfo:
+    """One blade of the model: ``name`` (e.g. ``upper1``), ``group``, index within the group,
+    azimuth offset of its plane from the rotor x axis [rad], load-point ``arc`` [m], strip
+    ``length`` [m] and ``chord`` [m] at the load points."""
+
+    name: str
+    group: str
+    index: int
+    azimuth_offset: float
+    arc: np.ndarray
+    length: np.ndarray
+    chord: np.ndarray
+
+
+CHANNEL_UNITS = {"time": "s", "rotorAzimuth": "rad", "rotorAzimuth_d26": "rad",
+                 "rotorSpeed": "rad/s", "rotorTorque": "N m", "rotorPower": "W",
+                 "aeroTorque": "N m", "imposed": "-"}
+
+
+class VawtModel(SimulationModel):
+    """The assembled VAWT rotor; :meth:`blade_states` / :meth:`apply_blade_loads` are what an
+    aerodynamic model needs, :meth:`release` / :meth:`impose` switch the rotor mode."""
+
+    def __init__(self, defn: VawtDefinition, options: VawtOptions = VawtOptions()):
+        if not defn.has_structure:
+            raise DefinitionError("the definition has no structure section (central body and "
+                                  "blade structure)", None, "structure", defn.name)
+        self.defn, self.options = defn, options
+        self.threads = options.threads
+        self.SC = exu.SystemContainer()
+        mbs = self.mbs = self.SC.AddSystem()
+        g = defn.gravity_m_s2 if options.gravity else 0.0
+        self.gravity = np.array([0.0, 0.0, -g])
+        self._imposed = options.imposed
+        omega0 = options.omega_rad_s if (not options.imposed or options.ramp_s == 0) else 0.0
+        psi0 = np.radians(options.azimuth_deg)
+        R0 = frames.rotor_in_global(psi0)
+        # ---------------------------------------------------------- central body
+        cb = defn.central_body
+        c = cb.cg_m
+        J0 = cb.inertia_kgm2 + cb.mass_kg * (c @ c * np.eye(3) - np.outer(c, c))
+        self.rotor_node = mbs.AddNode(eii.NodeRigidBodyRxyz(
+            referenceCoordinates=[0.0] * 5 + [psi0],
+            initialVelocities=[0.0] * 5 + [omega0]))
+        self.rotor_body = mbs.AddObject(eii.ObjectRigidBody(
+            nodeNumber=self.rotor_node, mass=cb.mass_kg, centerOfMass=list(c),
+            inertia=[J0[0, 0], J0[1, 1], J0[2, 2], J0[1, 2], J0[0, 2], J0[0, 1]]))
+        rotor_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.rotor_body))
+        if g:
+            mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=self.rotor_body))
+            mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=list(self.gravity)))
+        ground = mbs.AddObject(eii.ObjectGround())
+        gm = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground))
+        self.bearing = mbs.AddObject(eii.GenericJoint(
+            markerNumbers=[gm, rotor_marker], constrainedAxes=[1, 1, 1, 1, 1, 0],
+            rotationMarker0=R0))
+        gn = mbs.AddNode(eii.NodePointGround())
+        gc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
+        rc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=5))
+        self._drive = mbs.AddObject(eii.CoordinateConstraint(
+            markerNumbers=[gc, rc], velocityLevel=True, offset=omega0,
+            activeConnector=options.imposed))
+        self._resistant = options.resistant_torque_nm if not options.imposed else 0.0
+        self._torque_load = mbs.AddLoad(eii.LoadTorqueVector(
+            markerNumber=rotor_marker, loadVector=[0.0, 0.0, -self._resistant]))
+        # ---------------------------------------------------------- blades
+        bopt = options.blade
+        if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
+            bopt = BodyOptions(**{**bopt.__dict__, "damping": dict(bopt.damping),
+                                  "reference_speed_rad_s": options.omega_rad_s})
+        counts = options.load_points or {}
+        unknown = set(counts) - {gr.name for gr in defn.groups}
+        if unknown:
+            raise DefinitionError("unknown blade group", None, "load_points", sorted(unknown)[0])
+        self.blades, self.info, self._sets = [], [], []
+        self._ref_point, self._ref_frame, self._tip_ref = [], [], []
+        w0 = np.array([0.0, 0.0, omega0])
+        for gr in defn.groups:
+            n = int(counts.get(gr.name, gr.load_points))
+            if n < 1:
+                raise DefinitionError("must be >= 1", None, f"load_points.{gr.name}", n)
+            L = gr.blade.arc_length_m
+            arcs = L * (np.arange(n) + 0.5) / n
+            load = blade_stations(gr.blade, arcs, chord_fraction=0.25)
+            tip = blade_stations(gr.blade, np.array([L]), chord_fraction=0.25)
+            st = Stations(arc=np.append(load.arc, tip.arc), point=np.vstack([load.point,
+                                                                              tip.point]),
+                          frame=np.concatenate([load.frame, tip.frame]))
+            chord = np.interp(arcs, gr.blade.geometry["z_m"], gr.blade.geometry["chord_m"])
+            pms = [(p.arc_m, p.mass_kg) for p in gr.point_masses]
+            group_bodies = []
+            for k in range(gr.count):
+                off = 2 * np.pi * k / gr.count
+                Rb, o = frames.vawt_blade_root_in_rotor(off, gr.root[0], gr.root[1],
+                                                        gr.inclination_rad,
+                                                        np.radians(gr.pitch_deg))
+                body = add_blade(mbs, gr.blade, bopt, root_position=R0 @ o,
+                                 root_rotation=R0 @ Rb, stations=st, gravity=self.gravity,
+                                 angular_velocity=w0, rotation_centre=np.zeros(3),
+                                 rotation_axis_body=Rb.T @ np.array([0.0, 0.0, 1.0]),
+                                 rotation_point_body=Rb.T @ (-o), point_masses=pms)
+                parent = mbs.AddMarker(eii.MarkerBodyRigid(
+                    bodyNumber=self.rotor_body, localHT=exu.HT(rotation=Rb, translation=list(o))))
+                body.attach(mbs, parent, R0 @ Rb)
+                self.blades.append(body)
+                group_bodies.append(body)
+                self.info.append(BladeInfo(name=f"{gr.name}{k + 1}", group=gr.name, index=k,
+                                           azimuth_offset=off, arc=arcs,
+                                           length=np.full(n, L / n), chord=chord))
+                self._ref_point.append(o + load.point @ Rb.T)
+                self._ref_frame.append(np.einsum("ij,njk->nik", Rb, load.frame))
+                self._tip_ref.append((o, Rb, tip.point[0]))
+            self._sets.append(CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody)
+                                                               for b in group_bodies) else None)
+        self._n_load = [len(i.arc) for i in self.info]
+        self._loads = [np.zeros((n, 3)) for n in self._n_load]
+        self._moments = [np.zeros((n, 3)) for n in self._n_load]
+        self._init_records()
+        self._states_key, self._state_version = None, 0
+        mbs.Assemble()
+
+    def settings(self, h: float, end: float, start: float = 0.0) -> exu.SimulationSettings:
+        s = super().settings(h, end, start)
+        if self.options.blade.model == "rigid":
+            # with a stale Jacobian, modified Newton leaves the drive constraint's multiplier
+            # alternating step to step (about 2 % of the aerodynamic torque); a fresh
+            # Jacobian per step removes it and is cheap for rigid blades (measured: faster)
+            s.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
+        return s
+
+    # ------------------------------------------------------------------ rotor
+    def rotor_azimuth(self) -> float:
+        """Rotor azimuth psi [rad] (unwrapped)."""
+        return float(self.mbs.GetNodeOutput(self.rotor_node,
+                                            exu.OutputVariableType.Coordinates)[5])
+
+    def rotor_speed(self) -> float:
+        """Rotor speed [rad/s] about +z."""
+        return float(self.mbs.GetNodeOutput(self.rotor_node,
+                                            exu.OutputVariableType.Coordinates_t)[5])
+
+    @property
+    def imposed(self) -> bool:
+        return self._imposed
+
+    def rotor_torque(self) -> float:
+        """Torque [N m] the rotor delivers to the drive about +z (power out for positive
+        speed): the speed constraint's reaction when imposed, the resistant torque when free."""
+        if not self._imposed:
+            return self._resistant
+        return float(np.asarray(self.mbs.GetObjectOutput(
+            self._drive, exu.OutputVariableType.Force)).ravel()[0])
+
+    def release(self, resistant_torque_nm: float) -> None:
+        """Remove the speed constraint and brake the rotor with a constant torque [N m]."""
+        if not np.isfinite(resistant_torque_nm):
+            raise ValueError(f"resistant torque must be finite (got {resistant_torque_nm})")
+        self.mbs.SetObjectParameter(self._drive, "activeConnector", False)
+        self.set_resistant_torque(resistant_torque_nm)
+        self._imposed = False
+
+    def set_resistant_torque(self, torque_nm: float) -> None:
+        self._resistant = float(torque_nm)
+        self.mbs.SetLoadParameter(self._torque_load, "loadVector", [0.0, 0.0, -self._resistant])
+
+    def impose(self, omega_rad_s: float) -> None:
+        """Hold the rotor speed at ``omega_rad_s`` [rad/s] from now on."""
+        self.mbs.SetObjectParameter(self._drive, "offset", float(omega_rad_s))
+        self.mbs.SetObjectParameter(self._drive, "activeConnector", True)
+        self.set_resistant_torque(0.0)
+        self._imposed = True
+
+    def scale_blade_damping(self, factor: float) -> None:
+        """Multiply every blade's structural damping by ``factor`` relative to as built (1
+        restores it); takes effect for the next run, continuing from the current state."""
+        saved = self.save_state()
+        for b in self.blades:
+            b.scale_damping(self.mbs, factor)
+        self.mbs.Assemble()          # re-initialise the reduced-order bodies' matrices ...
+        self.restore_state(saved)    # ... which resets the state to the built one
+
+    def _before_step(self, t, h):
+        o = self.options
+        if self._imposed and o.imposed and o.ramp_s > 0 and t <= o.ramp_s + h:
+            x = min(t / o.ramp_s, 1.0)
+            self.mbs.SetObjectParameter(self._drive, "offset", o.omega_rad_s *
+                                        (x - np.sin(2 * np.pi * x) / (2 * np.pi)))
+
+    # ------------------------------------------------------------------ state I/O
+    def save_state(self):
+        """A copy of the system state (coordinates and velocities) to :meth:`restore_state`."""
+        return (self.mbs.systemData.GetSystemState(), self.time, self._imposed, self._resistant,
+                len(self._records))
+
+    def restore_state(self, saved, keep_records: bool = False) -> None:
+        """Return to a :meth:`save_state` state (and rotor mode); records made since are
+        dropped unless ``keep_records``."""
+        self._state_version += 1
+        state, t, imposed, resistant, n_rec = saved
+        self.mbs.systemData.SetSystemState(state, exu.ConfigurationType.Initial)
+        self.mbs.systemData.SetSystemState(state, exu.ConfigurationType.Current)
+        self.mbs.systemData.SetTime(t, exu.ConfigurationType.Initial)
+        self.mbs.systemData.SetTime(t, exu.ConfigurationType.Current)
+        if imposed:
+            self.impose(self.rotor_speed())
+        else:
+            self.release(resistant)
+        if not keep_records:
+            del self._records[n_rec:]
+
+    def _station_states(self) -> list[States]:
+        """States of every blade's stations (load points and tip), batched per group and
+        cached for the current state (loads and channels of one step share them)."""
+        key = (self.time, self._state_version)
+        if self._states_key == key:
+            return self._states
+        out = []
+        for bodies, bset in self._sets_iter():
+            if bset is not None:
+                p, rot, v, w = bset.states(self.mbs)
+                out += [States(position=p[j], rotation=rot[j], velocity=v[j],
+                               angular_velocity=w[j]) for j in range(len(bodies))]
+            else:
+                out += [b.states(self.mbs) for b in bodies]
+        self._states, self._states_key = out, key
+        return out
+
+    def blade_states(self) -> list[States]:
+        """Kinematics of every blade's load points (25 % chord, c2 frames), global frame."""
+        return [States(position=s.position[:n], rotation=s.rotation[:n], velocity=s.velocity[:n],
+                       angular_velocity=s.angular_velocity[:n])
+                for s, n in zip(self._station_states(), self._n_load)]
+
+    def reference_states(self) -> list[States]:
+        """The load points of the undeformed blades turning with the rotor (the rigid rotating
+        frame), global: positions, c2 frames and velocities omega e_z x r."""
+        psi, w = self.rotor_azimuth(), self.rotor_speed()
+        R = frames.rotor_in_global(psi)
+        out = []
+        for p, fr in zip(self._ref_point, self._ref_frame):
+            pos = p @ R.T
+            vel = w * np.column_stack([-pos[:, 1], pos[:, 0], np.zeros(len(pos))])
+            out.append(States(position=pos, rotation=np.einsum("ij,njk->nik", R, fr),
+                              velocity=vel, angular_velocity=np.tile([0.0, 0.0, w], (len(p), 1))))
+        return out
+
+    def apply_blade_loads(self, forces, moments=None) -> None:
+        """Set forces (n,3) [N] and moments (n,3) [N m] at each blade's load points, global
+        (one array per blade, in the order of :attr:`info`)."""
+        self._station_states()       # the batched loads use the current station arms
+        k0 = 0
+        for bodies, bset in self._sets_iter():
+            nb = len(bodies)
+            f = [np.asarray(forces[k0 + j], float) for j in range(nb)]
+            m = [np.zeros_like(f[j]) if moments is None else np.asarray(moments[k0 + j], float)
+                 for j in range(nb)]
+            for j in range(nb):
+                self._loads[k0 + j], self._moments[k0 + j] = f[j], m[j]
+            pad = np.zeros((1, 3))        # the tip station carries no load
+            if bset is not None and hasattr(bset, "_cache"):
+                bset.apply_loads(self.mbs, np.array([np.vstack([x, pad]) for x in f]),
+                                 np.array([np.vstack([x, pad]) for x in m]))
+            else:
+                for j, b in enumerate(bodies):
+                    b.apply_loads(self.mbs, np.vstack([f[j], pad]), np.vstack([m[j], pad]))
+            k0 += nb
+
+    def _sets_iter(self):
+        k0 = 0
+        for gr, bset in zip(self.defn.groups, self._sets):
+            yield self.blades[k0:k0 + gr.count], bset
+            k0 += gr.count
+
+    def aero_torque(self) -> float:
+        """Torque [N m] of the applied blade loads about the rotor axis (+z)."""
+        q = 0.0
+        for st, f, m in zip(self._station_states(), self._loads, self._moments):
+            p = st.position[:len(f)]
+            q += float(np.sum(p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0]) + m[:, 2].sum())
+        return q
+
+    # ------------------------------------------------------------------ outputs
+    def tip_deflections(self) -> np.ndarray:
+        """(blades, 3) tip displacement of the pitch axis [m] in each blade's (current) root
+        frame B (the root is clamped to the rigid central body): x_b along the motion, y_b
+        inward, z_b along the blade."""
+        R = frames.rotor_in_global(self.rotor_azimuth())
+        out = []
+        for st, (o, Rb, tip0) in zip(self._station_states(), self._tip_ref):
+            tip = st.position[-1]
+            out.append((R @ Rb).T @ (tip - R @ o) - tip0)
+        return np.array(out)
+
+    def channels(self, time: float | None = None) -> dict:
+        t = self.time if time is None else time
+        psi, w = self.rotor_azimuth(), self.rotor_speed()
+        q = self.rotor_torque()
+        ch = {"time": t, "rotorAzimuth": psi % (2 * np.pi),
+              "rotorAzimuth_d26": float(frames.d26_azimuth(psi)), "rotorSpeed": w,
+              "rotorTorque": q, "rotorPower": q * w, "aeroTorque": self.aero_torque(),
+              "imposed": float(self._imposed)}
+        for info, d, (o, Rb, _) in zip(self.info, self.tip_deflections(), self._tip_ref):
+            for a, v in zip("xyz", d):
+                ch[f"tipDeflection_{a}_{info.name}"] = float(v)
+            dr = Rb @ d                       # rotor axes: radial outward and vertical parts
+            off = info.azimuth_offset
+            ch[f"tipOutward_{info.name}"] = float(dr[0] * np.cos(off) + dr[1] * np.sin(off))
+            ch[f"tipUp_{info.name}"] = float(dr[2])
+        return ch
+
+    def channel_units(self, columns) -> dict:
+        return {c: CHANNEL_UNITS.get(c, "m" if c.startswith("tip") else "") for c in columns}
+
+    # ------------------------------------------------------------------ mass properties
+    def mass_properties(self) -> pd.DataFrame:
+        """:func:`rotor_mass_properties` of this model's definition and blade options."""
+        return rotor_mass_properties(self.defn, self.options.blade)
+
+
+def rotor_mass_properties(defn: VawtDefinition,
+                          blade_options: BodyOptions = BodyOptions(model="rigid")) -> pd.DataFrame:
+    """Mass [kg], centre of mass [m] and inertia tensor [kg m^2] of each blade (and separately
+    of each point mass on it) about its root in D2.6's root axes
+    (:data:`turbines.frames.D26_ROOT_IN_BLADE_ROOT`), of the central body at its CG, and of the
+    whole rotor about the origin (rotor frame, azimuth 0), from the lumped masses the Exudyn
+    bodies are built from (the rigid-body equivalent of each flexible body)."""
+    rows = []
+    T = frames.D26_ROOT_IN_BLADE_ROOT
+    total_m, total_S, total_J = 0.0, np.zeros(3), np.zeros((3, 3))
+    for gr in defn.groups:
+        for k in range(gr.count):
+            name = f"{gr.name}{k + 1}"
+            Rb, o = frames.vawt_blade_root_in_rotor(2 * np.pi * k / gr.count, gr.root[0],
+                                                    gr.root[1], gr.inclination_rad,
+                                                    np.radians(gr.pitch_deg))
+            parts = [(name, *blade_mass_properties(gr, blade_options))]
+            for j, p in enumerate(gr.point_masses):
+                pos = _pitch_axis_point(gr, p.arc_m)
+                parts.append((f"{name} point mass {j + 1}", p.mass_kg, pos,
+                              p.mass_kg * (pos @ pos * np.eye(3) - np.outer(pos, pos))))
+            for label, m, com, J in parts:
+                rows.append(_mass_row(label, m, T.T @ com, T.T @ J @ T))
+                c_r = o + Rb @ com                             # rotor frame
+                Rc = Rb @ com
+                J_cg = Rb @ J @ Rb.T - m * (Rc @ Rc * np.eye(3) - np.outer(Rc, Rc))
+                total_m += m
+                total_S += m * c_r
+                total_J += J_cg + m * (c_r @ c_r * np.eye(3) - np.outer(c_r, c_r))
+    cb = defn.central_body
+    rows.append(_mass_row("central body", cb.mass_kg, cb.cg_m, cb.inertia_kgm2))
+    c = cb.cg_m
+    total_m += cb.mass_kg
+    total_S += cb.mass_kg * c
+    total_J += cb.inertia_kgm2 + cb.mass_kg * (c @ c * np.eye(3) - np.outer(c, c))
+    rows.append(_mass_row("rotor", total_m, total_S / total_m, total_J))
+    df = pd.DataFrame(rows).set_index("body")
+    df.attrs["units"] = {"mass_kg": "kg", **{f"cg_{a}_m": "m" for a in "xyz"},
+                         **{f"I{a}_kgm2": "kg m^2" for a in ("xx", "yy", "zz", "xy", "xz",
+                                                             "yz")}}
+    df.attrs["frames"] = ("blades and point masses: about the blade root, D2.6 root axes; "
+                          "central body: at its CG; rotor: about the origin on the axis at "
+                          "ground level, rotor axes")
+    return df
+
+
+def blade_mass_properties(group, options: BodyOptions = BodyOptions(model="rigid"),
+                          point_masses: bool = False):
+    """(mass [kg], centre of mass (3,) [m], inertia (3,3) [kg m^2] about the root) of one blade
+    of ``group`` (with its point masses if ``point_masses``), in its root frame B, from the
+    lumped masses the Exudyn bodies are built from."""
+    from .beamfe import blade_fe
+    from .bodies import _tributary, _with_point_masses, lumped_mass_properties
+    fe = blade_fe(group.blade, options.fe_elements)
+    pms = [(p.arc_m, p.mass_kg) for p in group.point_masses] if point_masses else []
+    return lumped_mass_properties(fe, _with_point_masses(_tributary(fe.sections, fe.arc), fe.arc,
+                                                         pms))
+
+
+def _pitch_axis_point(group, arc):
+    """Point of the elastic axis at ``arc`` [m] in the blade-root frame (where a point mass
+    sits)."""
+    from .blade_geometry import structural_stations
+    return structural_stations(group.blade, np.array([float(arc)])).position[0]
+
+
+def _mass_row(name, m, c, J):
+    """Products of inertia as the integrals of x y dm etc. (the sign D2.6's tables use: its
+    upper blade has Iyz = +0.7e6 with the centre of mass at +Y, +Z); the tensor's off-diagonal
+    entries are their negatives."""
+    return {"body": name, "mass_kg": m, "cg_x_m": c[0], "cg_y_m": c[1], "cg_z_m": c[2],
+            "Ixx_kgm2": J[0, 0], "Iyy_kgm2": J[1, 1], "Izz_kgm2": J[2, 2], "Ixy_kgm2": -J[0, 1],
+            "Ixz_kgm2": -J[0, 2], "Iyz_kgm2": -J[1, 2]}
