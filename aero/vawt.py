@@ -89,9 +89,11 @@ class DMSResult:
     Arrays (n_slices, n_azimuth) over the azimuths ``psi`` (upwind and downwind halves):
     interference factor ``u`` (local axial speed / its upstream speed), induced speed [m/s],
     angle of attack [rad], relative speed [m/s], normal and tangential force per unit blade
-    length (n outward, tangential in the direction of motion) [N/m], ``converged``. Rotor:
-    torque [N m], power [W], thrust [N] (along the wind), cp, ct, tsr; per azimuth: the rotor
-    torque of one blade ``torque_psi`` [N m].
+    length (n outward, tangential in the direction of motion) [N/m], pitching moment per unit
+    length about the span axis s (quarter chord) ``M`` [N m/m], ``converged``. Rotor:
+    torque [N m] (tangential forces and the axial component of the pitching couples), power
+    [W], thrust [N] (along the wind), cp, ct, tsr; per azimuth: the rotor torque of one blade
+    ``torque_psi`` [N m].
     """
 
     psi: np.ndarray
@@ -101,6 +103,7 @@ class DMSResult:
     W: np.ndarray
     Fn: np.ndarray
     Ft: np.ndarray
+    M: np.ndarray
     converged: np.ndarray
     torque: float
     power: float
@@ -149,7 +152,9 @@ def _blade_element(rotor: VawtRotor, psi, V, omega):
     # back to polar/global: n = cos(delta) e_r - sin(delta) e_z
     F_r = Fn * cd_
     F_x = F_r * cpsi - Fc * spsi                  # e_r = (c, s), e_psi = (-s, c)
-    return alpha, W, F_x, Fc, Fn, re
+    # nose-up pitching moment (quarter chord) acts about chord x normal = -span
+    Ms = -q * rotor.chord[:, None] * cm
+    return alpha, W, F_x, Fc, Fn, re, Ms
 
 
 def dms(rotor: VawtRotor, wind: float, omega: float, n_azimuth: int = 36,
@@ -204,18 +209,21 @@ def dms(rotor: VawtRotor, wind: float, omega: float, n_azimuth: int = 36,
     F_x = np.concatenate([o[2] for o in out], axis=1)
     Fc = np.concatenate([o[3] for o in out], axis=1)
     Fn = np.concatenate([o[4] for o in out], axis=1)
+    Ms = np.concatenate([o[6] for o in out], axis=1)
     V = np.concatenate([V_up, V_dn], axis=1)
     u = np.concatenate([1 - a_up, 1 - a_dn], axis=1)
     # per unit height: blade length dz / cos(delta)
     per_h = (rotor.dz / np.cos(rotor.inclination))[:, None]
-    torque_psi = (rotor.radius[:, None] * Fc * per_h).sum(0)     # one blade, each azimuth
+    # one blade, each azimuth: tangential force, and the pitching couple's axial component
+    torque_psi = ((rotor.radius[:, None] * Fc + Ms * np.cos(rotor.inclination)[:, None])
+                  * per_h).sum(0)
     torque = B * torque_psi.mean()
     thrust = B * (F_x * per_h).sum(0).mean()
     power = torque * omega
     q = 0.5 * rotor.air_density * wind**2 * rotor.swept_area
     r_max = float(rotor.radius.max())
     return DMSResult(psi=np.concatenate([psi_up, psi_dn]), u=u, induced=V, alpha=alpha, W=W,
-                     Fn=Fn, Ft=Fc, converged=np.concatenate([ok_up, ok_dn], axis=1),
+                     Fn=Fn, Ft=Fc, M=Ms, converged=np.concatenate([ok_up, ok_dn], axis=1),
                      torque=float(torque), power=float(power), thrust=float(thrust),
                      cp=float(power / (q * wind)), ct=float(thrust / q),
                      tsr=float(omega * r_max / wind), torque_psi=torque_psi)

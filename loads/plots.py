@@ -85,3 +85,55 @@ def power_curve_plot(points, path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def torque_azimuth_plot(curves: dict, path, title: str = "") -> Path:
+    """Rotor torque [kN m] versus D2.6 azimuth [deg] over the periodic revolutions, one line
+    per label (D2.6 Figure 20); ``curves`` maps a label to a :func:`torque_vs_azimuth` frame,
+    and optionally ``(frame, mean torque [N m])`` to draw the extracted mean as well."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for i, (label, item) in enumerate(curves.items()):
+        df, mean = item if isinstance(item, tuple) else (item, None)
+        line, = ax.plot(df["azimuth_d26_deg"], df["rotorTorque"] / 1e3, label=label)
+        if mean is not None:
+            ax.axhline(mean / 1e3, color=line.get_color(), ls="--", lw=0.8)
+    ax.set_xlabel("azimuth (D2.6 convention, wind from 90 deg) [deg]")
+    ax.set_ylabel("rotor torque [kN m]")
+    ax.set_xlim(0, 360)
+    ax.set_xticks(np.arange(0, 361, 45))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def speed_torque_plot(results: dict, path, title: str = "") -> Path:
+    """Torque [kN m] and rotor speed [rad/s] histories of torque extractions (imposed phase,
+    then the final free run with the constant resistant torque), one colour per label."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    for label, res in results.items():
+        both = [res.imposed, res.free]
+        line = None
+        for k, df in enumerate(both):
+            if df is None or df.empty:
+                continue
+            kw = {"color": line.get_color()} if line is not None else {}
+            line, = a1.plot(df["time"], df["rotorTorque"] / 1e3, lw=0.8,
+                            label=label if k == 0 else None, **kw)
+            a2.plot(df["time"], df["rotorSpeed"], lw=0.8, color=line.get_color())
+    a1.set_ylabel("rotor torque [kN m]")
+    a2.set_ylabel("rotor speed [rad/s]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(alpha=0.3)
+    a1.legend()
+    if title:
+        a1.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)

@@ -56,7 +56,8 @@ def test_momentum_balance_and_consistency(snl17):
     assert np.all(q > 0)
     # torque: B times the azimuth average of sum r F_t dz / cos(delta); P = Q Omega
     per_h = (snl17.dz / np.cos(snl17.inclination))[:, None]
-    torque = B * np.mean((snl17.radius[:, None] * r.Ft * per_h).sum(0))
+    torque = B * np.mean(((snl17.radius[:, None] * r.Ft
+                           + r.M * np.cos(snl17.inclination)[:, None]) * per_h).sum(0))
     assert r.torque == pytest.approx(torque, rel=1e-12)
     assert r.power == pytest.approx(r.torque * OMEGA_SNL, rel=1e-12)
 

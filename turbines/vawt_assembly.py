@@ -97,7 +97,7 @@ class VawtModel(SimulationModel):
         self.gravity = np.array([0.0, 0.0, -g])
         self._imposed = options.imposed
         omega0 = options.omega_rad_s if (not options.imposed or options.ramp_s == 0) else 0.0
-        psi0 = np.radians(options.azimuth_deg)
+        psi0 = self._psi0 = np.radians(options.azimuth_deg)
         R0 = frames.rotor_in_global(psi0)
         # ---------------------------------------------------------- central body
         cb = defn.central_body
@@ -114,10 +114,11 @@ class VawtModel(SimulationModel):
             mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=self.rotor_body))
             mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=list(self.gravity)))
         ground = mbs.AddObject(eii.ObjectGround())
-        gm = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground))
+        # joint frames coincide in the reference state: the ground side turned by psi0
+        gm = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localHT=exu.HT(
+            rotation=R0, translation=[0.0, 0.0, 0.0])))
         self.bearing = mbs.AddObject(eii.GenericJoint(
-            markerNumbers=[gm, rotor_marker], constrainedAxes=[1, 1, 1, 1, 1, 0],
-            rotationMarker0=R0))
+            markerNumbers=[gm, rotor_marker], constrainedAxes=[1, 1, 1, 1, 1, 0]))
         gn = mbs.AddNode(eii.NodePointGround())
         gc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
         rc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=5))
@@ -194,9 +195,10 @@ class VawtModel(SimulationModel):
 
     # ------------------------------------------------------------------ rotor
     def rotor_azimuth(self) -> float:
-        """Rotor azimuth psi [rad] (unwrapped)."""
-        return float(self.mbs.GetNodeOutput(self.rotor_node,
-                                            exu.OutputVariableType.Coordinates)[5])
+        """Rotor azimuth psi [rad] (unwrapped): the node's reference angle (the initial
+        azimuth) plus its displacement coordinate."""
+        return self._psi0 + float(self.mbs.GetNodeOutput(
+            self.rotor_node, exu.OutputVariableType.Coordinates)[5])
 
     def rotor_speed(self) -> float:
         """Rotor speed [rad/s] about +z."""

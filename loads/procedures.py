@@ -1,0 +1,318 @@
+"""D2.6's imposed-rotation torque extraction for a VAWT rotor, as one call.
+
+1. Imposed rotation: the rotor speed is ramped smoothly to Omega and held by a constraint while
+   the aerodynamic loads act; the blades' damping is raised during the ramp and one more
+   revolution (``settle_damping``) so that start-up transients die out quickly, then restored.
+2. The run goes on revolution by revolution until the response is periodic: the mean
+   constraint torque over the last ``average_revolutions`` whole revolutions changes by less
+   than ``periodic_tol`` over two more revolutions (:func:`_periodic`). That mean is the
+   extracted torque.
+3. Release: at the phase of the periodic revolution where the running integral of the torque
+   deviation equals its mean (:func:`release_offset`; released elsewhere, the free speed
+   oscillates about an offset mean, up to about half the ripple), the constraint is removed and
+   the extracted torque applied as a constant resistant torque; the rotor runs free for
+   ``free_revolutions``. If its mean speed is not within
+   ``speed_tol`` of Omega, the torque is corrected by secant iteration (each trial restarts
+   from the same periodic state), the first step from the rotor's polar inertia: a torque
+   error dQ changes the mean speed over a free run of length T by dQ T / (2 J).
+
+Reported: torque and speed histories (imposed and final free run), the final torque, power
+P = Q Omega, mean speed and speed ripple of the free run, the iterations, torque versus azimuth
+over the periodic revolutions, tip deflections.
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from aero.tables import LoadTables, streamtube_tables
+from turbines import load_turbine
+from turbines.bodies import BodyOptions
+from turbines.vawt_assembly import VawtModel, VawtOptions, rotor_mass_properties
+
+from .vawt import make_coupling
+
+#: ADAMS' default modal damping for flexible bodies (1 % below 100 Hz), as D2.6 used ADAMS
+XROTOR_DAMPING = {k: 0.01 for k in ("flap", "edge", "torsion", "axial", "other")}
+
+
+@dataclass(frozen=True)
+class TorqueCase:
+    """An imposed-rotation torque extraction.
+
+    ``blade`` body model, ``loads`` 'tables' (generated from the streamtube model unless
+    ``tables`` is given) or 'streamtube' (live), ``frame`` where tabulated loads act
+    ('deformed' or 'undeformed'). Times in seconds, speeds in rad/s, wind in m/s.
+    """
+
+    turbine: str = "xrotor"
+    variant: str | None = None
+    blade: str = "cms"
+    wind: float = 12.5
+    omega: float = 0.83
+    loads: str = "tables"
+    tables: LoadTables | None = None
+    frame: str = "deformed"
+    gravity: bool = True
+    damping: dict = field(default_factory=lambda: dict(XROTOR_DAMPING))
+    h: float = 0.02
+    ramp_revolutions: float = 1.5
+    settle_damping: float = 10.0
+    min_revolutions: int = 8
+    max_revolutions: int = 40
+    periodic_tol: float = 0.003
+    average_revolutions: int = 6
+    free_revolutions: float = 5.0
+    speed_tol: float = 0.002
+    max_iterations: int = 6
+    output_dt: float = 0.05
+
+    def __post_init__(self):
+        for name in ("wind", "omega", "h", "free_revolutions", "output_dt"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ValueError(f"TorqueCase.{name} must be a finite number > 0 (got {v!r})")
+        if self.loads not in ("tables", "streamtube"):
+            raise ValueError(f"TorqueCase.loads: unknown option {self.loads!r}; choose 'tables' "
+                             "or 'streamtube'")
+        if self.average_revolutions < 1 or self.min_revolutions < self.average_revolutions:
+            raise ValueError("need min_revolutions >= average_revolutions >= 1")
+
+
+@dataclass
+class TorqueResult:
+    """Outcome of :func:`imposed_rotation_torque` (SI units)."""
+
+    case: TorqueCase
+    imposed_torque_nm: float
+    mean_torque_nm: float
+    power_w: float
+    mean_speed_rad_s: float
+    speed_ripple_rad_s: float
+    revolutions: float
+    converged: bool
+    iterations: pd.DataFrame
+    imposed: pd.DataFrame
+    free: pd.DataFrame
+    torque_vs_azimuth: pd.DataFrame
+    revolution_means: list
+    wall_time_s: float
+    status: str = "completed"
+    speed_drift_rad_s2: float = float("nan")
+
+    def summary(self) -> dict:
+        tip = [c for c in self.free.columns if c.startswith(("tipOutward_", "tipUp_"))]
+        return {"blade_model": self.case.blade, "variant": self.case.variant,
+                "loads": self.case.loads, "frame": self.case.frame,
+                "wind_m_s": self.case.wind, "omega_rad_s": self.case.omega,
+                "imposed_torque_Nm": self.imposed_torque_nm,
+                "mean_torque_Nm": self.mean_torque_nm, "power_W": self.power_w,
+                "mean_speed_rad_s": self.mean_speed_rad_s,
+                "speed_ripple_rad_s": self.speed_ripple_rad_s,
+                "speed_drift_rad_s2": self.speed_drift_rad_s2,
+                "revolutions": self.revolutions, "converged": self.converged,
+                "iterations": len(self.iterations),
+                "imposed_revolutions": len(self.revolution_means),
+                "tip_displacement_mean_m": {c: float(self.free[c].mean()) for c in tip},
+                "wall_time_s": self.wall_time_s, "status": self.status}
+
+
+class _Integrator:
+    """Wraps the load coupling and integrates torque and speed over time every step (exact
+    whole-revolution means without recording every step)."""
+
+    def __init__(self, coupling, h):
+        self.coupling, self.h = coupling, h
+        self.reset()
+
+    def reset(self):
+        self.q_int = self.w_int = 0.0
+        self.w_min, self.w_max = np.inf, -np.inf
+        self.trace = []
+
+    def __call__(self, model, t):
+        self.coupling(model, t)
+        w, q = model.rotor_speed(), model.rotor_torque()
+        self.q_int += q * self.h
+        self.w_int += w * self.h
+        self.w_min, self.w_max = min(self.w_min, w), max(self.w_max, w)
+        self.trace.append((t - self.h, q, w))
+
+
+def _periodic(means, case) -> bool:
+    """Whole-revolution means have settled: the mean over the last ``average_revolutions``
+    moved by less than ``periodic_tol`` (relative) over the last two revolutions. A window of
+    several revolutions is used because lightly damped blade modes near a multiple of the
+    rotor frequency make single-revolution means beat slowly."""
+    k = case.average_revolutions
+    if len(means) < max(case.min_revolutions, k + 2):
+        return False
+    w = [np.mean(means[len(means) - j - k:len(means) - j]) for j in range(3)]
+    return all(abs(w[0] - x) <= case.periodic_tol * abs(w[0]) for x in w[1:])
+
+
+def release_offset(torque: np.ndarray, h: float) -> int:
+    """Steps into a periodic revolution of constraint torque samples ``torque`` (one per step
+    of ``h`` [s]) at which to release the rotor so that, with the mean as resistant torque, the
+    free speed oscillates about Omega: the speed deviation J dw(t) = G(t) - G(t_r), with G the
+    running integral of (Q - mean Q), has zero revolution mean when G(t_r) = mean(G)."""
+    q = np.asarray(torque, float)
+    G = np.concatenate([[0.0], np.cumsum(q - q.mean())[:-1]]) * h
+    return int(np.argmin(np.abs(G - G.mean())))
+
+
+def _build(case: TorqueCase):
+    defn = load_turbine(case.turbine, case.variant)
+    T = 2 * np.pi / case.omega
+    bopt = BodyOptions(model=case.blade, damping=case.damping)
+    model = VawtModel(defn, VawtOptions(blade=bopt, omega_rad_s=case.omega, imposed=True,
+                                        ramp_s=case.ramp_revolutions * T, gravity=case.gravity))
+    tables = case.tables
+    if case.loads == "tables" and tables is None:
+        tables = streamtube_tables(defn, [case.wind], case.omega,
+                                   points={i.group: len(i.arc) for i in model.info})
+    coupling = make_coupling(model, case.loads, case.wind, tables, case.frame, case.h)
+    return defn, model, coupling
+
+
+def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> TorqueResult:
+    """Run D2.6's procedure (module docstring) for ``case``. ``progress(message)`` is called
+    once per revolution. A run that diverges returns what it computed with ``status`` set."""
+    t_wall = _time.time()
+    defn, model, coupling = _build(case)
+    T = 2 * np.pi / case.omega
+    h, step = case.h, _Integrator(coupling, case.h)
+    n_rev = int(round(T / h))
+    T_run = n_rev * h                       # whole steps per revolution
+    say = progress or (lambda msg: None)
+
+    def run(duration, integ=True):
+        df = model.run(duration, h=h, on_step=step if integ else coupling,
+                       output_dt=case.output_dt)
+        return df.attrs["status"]
+
+    # 1. ramp with raised damping, one settling revolution
+    if case.settle_damping > 1:
+        model.scale_blade_damping(case.settle_damping)
+    status = run(case.ramp_revolutions * T + T_run)
+    if case.settle_damping > 1:
+        model.scale_blade_damping(1.0)
+    means = []
+    # 2. whole revolutions until periodic
+    while status == "completed" and len(means) < case.max_revolutions:
+        step.reset()
+        status = run(T_run)
+        means.append(step.q_int / (n_rev * h))
+        say(f"{case.blade}: imposed revolution {len(means)}: mean torque {means[-1] / 1e3:.1f} kN m")
+        if _periodic(means, case):
+            break
+    k = min(case.average_revolutions, len(means))
+    Q0 = float(np.mean(means[-k:])) if means else float("nan")
+    if status == "completed" and means:
+        # continue the periodic imposed run to the release phase (same state, one period on)
+        lag = release_offset([q for _, q, _ in step.trace], h)
+        if lag:
+            status = run(lag * h, integ=False)
+    imposed_df = model.results()
+    t_end = imposed_df["time"].iloc[-1] if len(imposed_df) else 0.0
+    tva = torque_vs_azimuth(imposed_df[imposed_df["time"] >= t_end - k * T_run - 1e-9])
+    result = TorqueResult(case, Q0, Q0, Q0 * case.omega, float("nan"), float("nan"), 0.0, False,
+                          pd.DataFrame(columns=["torque_Nm", "mean_speed_rad_s"]), imposed_df,
+                          imposed_df.iloc[0:0], tva, means, 0.0, status)
+    if status != "completed":
+        result.wall_time_s = _time.time() - t_wall
+        return result
+    # 3. free runs with a constant resistant torque, secant on the mean speed
+    saved = model.save_state()
+    n_rec = len(model._records)
+    J = float(rotor_mass_properties(defn).loc["rotor", "Izz_kgm2"])
+    n_free = int(np.ceil(case.free_revolutions * n_rev))
+    T_free = n_free * h
+    trials, Q = [], Q0
+    free_df = None
+    for it in range(case.max_iterations):
+        model.restore_state(saved)
+        model.release(Q)
+        step.reset()
+        status = run(T_free)
+        w_mean = step.w_int / T_free
+        err = w_mean - case.omega
+        trials.append((Q, w_mean, step.w_max - step.w_min))
+        say(f"{case.blade}: free run {it + 1}: torque {Q / 1e3:.1f} kN m, mean speed "
+            f"{w_mean:.5f} rad/s ({100 * err / case.omega:+.3f} %)")
+        free_df = model.results().iloc[n_rec:].reset_index(drop=True)
+        if status != "completed" or abs(err) <= case.speed_tol * case.omega:
+            break
+        if len(trials) == 1:
+            Q = Q + 2 * J * err / T_free
+        else:
+            (q1, w1, _), (q2, w2, _) = trials[-2], trials[-1]
+            Q = q2 - (w2 - case.omega) * (q2 - q1) / (w2 - w1) if w2 != w1 else q2
+    Qf, wf, ripple = trials[-1]
+    if free_df is not None and len(free_df) > 2:
+        result.speed_drift_rad_s2 = float(np.polyfit(free_df["time"], free_df["rotorSpeed"], 1)[0])
+    result.mean_torque_nm, result.power_w = Qf, Qf * case.omega
+    result.mean_speed_rad_s, result.speed_ripple_rad_s = wf, ripple
+    result.revolutions = wf * T_free / (2 * np.pi)
+    result.converged = status == "completed" and abs(wf - case.omega) <= case.speed_tol * case.omega
+    result.iterations = pd.DataFrame(trials, columns=["torque_Nm", "mean_speed_rad_s",
+                                                      "speed_ripple_rad_s"])
+    result.free = free_df
+    result.status = status
+    result.wall_time_s = _time.time() - t_wall
+    return result
+
+
+def _mean(df, col):
+    return float(df[col].mean()) if df is not None and col in df else float("nan")
+
+
+def torque_vs_azimuth(df: pd.DataFrame, bin_deg: float = 5.0) -> pd.DataFrame:
+    """Mean rotor torque [N m] (and blade tip deflections [m]) in azimuth bins of D2.6's
+    azimuth (``rotorAzimuth_d26``) over the records of ``df``."""
+    if df.empty:
+        return pd.DataFrame(columns=["azimuth_d26_deg", "rotorTorque"])
+    az = np.degrees(df["rotorAzimuth_d26"].to_numpy())
+    edges = np.arange(0.0, 360.0 + bin_deg, bin_deg)
+    idx = np.clip(np.digitize(az, edges) - 1, 0, len(edges) - 2)
+    cols = ["rotorTorque"] + [c for c in df.columns if c.startswith(("tipOutward_", "tipUp_"))]
+    out = df[cols].groupby(idx).mean()
+    out.insert(0, "azimuth_d26_deg", 0.5 * (edges[out.index] + edges[out.index + 1]))
+    out = out.reset_index(drop=True)
+    out.attrs["units"] = {"azimuth_d26_deg": "deg", "rotorTorque": "N m",
+                          **{c: "m" for c in cols[1:]}}
+    return out
+
+
+def compare_blade_models(models=("rigid", "cms"), variants=(None,), progress=None,
+                         **case_kwargs) -> tuple[pd.DataFrame, dict]:
+    """Run the procedure for each blade model and variant; returns (table, results by label).
+
+    The table has one row per run: torque, power, mean speed, ripple, revolutions, mean
+    outward (radial) tip displacement of blades upper1 and lower1 over the final free run, and
+    the power change against the first row."""
+    rows, results = [], {}
+    for variant in variants:
+        for m in models:
+            label = m if variant is None else f"{m} ({variant})"
+            res = imposed_rotation_torque(TorqueCase(blade=m, variant=variant, **case_kwargs),
+                                          progress)
+            results[label] = res
+            s = res.summary()
+            free = res.free
+            rows.append({"model": label, "mean_torque_Nm": s["mean_torque_Nm"],
+                         "power_W": s["power_W"], "mean_speed_rad_s": s["mean_speed_rad_s"],
+                         "speed_ripple_rad_s": s["speed_ripple_rad_s"],
+                         "revolutions": s["revolutions"], "converged": s["converged"],
+                         "tip_out_upper_m": _mean(free, "tipOutward_upper1"),
+                         "tip_out_lower_m": _mean(free, "tipOutward_lower1"),
+                         "wall_time_s": s["wall_time_s"]})
+    df = pd.DataFrame(rows)
+    df["power_change_pct"] = 100 * (df["power_W"] / df["power_W"].iloc[0] - 1)
+    df.attrs["units"] = {"mean_torque_Nm": "N m", "power_W": "W", "mean_speed_rad_s": "rad/s",
+                         "speed_ripple_rad_s": "rad/s", "tip_out_upper_m": "m",
+                         "tip_out_lower_m": "m", "wall_time_s": "s", "power_change_pct": "%"}
+    return df, results

@@ -1,0 +1,138 @@
+"""VAWT aerodynamic loads wired into the structural model, one pre-step update per step.
+
+Two load sources share one interface (``coupling(model, t)`` as the model's ``on_step``):
+
+* :class:`TabulatedLoads`: D2.6's approach. Normal and tangential force and pitching moment per
+  unit length, from azimuth x wind-speed tables (:mod:`aero.tables`), looked up at each blade's
+  azimuth and multiplied by each point's effective length. They act at the (deformed) load
+  points, either in the deformed section frames (default) or in the undeformed frames turning
+  with the rotor (``frame="undeformed"``). The loads do not depend on the structural motion, so
+  they add no aerodynamic damping (D2.6 notes this).
+* :class:`StreamtubeCoupling`: live loads from the double-multiple streamtube induction
+  (:class:`aero.vawt.StreamtubeLoads`) and each marker's own motion (aerodynamic damping
+  included).
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from aero.tables import LoadTables
+from aero.vawt import StreamtubeLoads, rotors_from_definition
+from turbines.vawt_assembly import VawtModel
+
+FRAMES = ("deformed", "undeformed")
+
+
+def _wind_of(wind):
+    if callable(wind):
+        return wind
+    value = float(wind)
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"wind speed must be a finite number > 0 (got {wind!r})")
+    return lambda t: value
+
+
+class TabulatedLoads:
+    """Tabulated loads at the blade load points (see the module docstring).
+
+    Parameters
+    ----------
+    model : VawtModel
+    tables : LoadTables
+        One table per blade group; its load points must be the model's (same arcs).
+    wind : float or callable
+        Wind speed [m/s], constant or a function of time [s].
+    frame : {'deformed', 'undeformed'}
+    h : float
+        Time step [s]; loads are looked up at the azimuth the rotor reaches at the step's end.
+    """
+
+    def __init__(self, model: VawtModel, tables: LoadTables, wind, frame: str = "deformed",
+                 h: float = 0.0):
+        if frame not in FRAMES:
+            raise ValueError(f"unknown load frame {frame!r}; choose one of {list(FRAMES)}")
+        self.model, self.frame, self.h = model, frame, float(h)
+        self.wind = _wind_of(wind)
+        self.tables = {}
+        for info in model.info:
+            tab = tables[info.group]
+            if len(tab.arc) != len(info.arc) or not np.allclose(tab.arc, info.arc, atol=1e-3):
+                raise ValueError(
+                    f"load table for group {info.group!r} has {len(tab.arc)} points at "
+                    f"{tab.arc[:3].round(3).tolist()}... m; the model's load points are "
+                    f"{len(info.arc)} at {info.arc[:3].round(3).tolist()}... m (set "
+                    f"VawtOptions.load_points or regenerate the table)")
+            self.tables[info.group] = tab
+        self._cache = (None, None)
+        self._offsets = np.array([i.azimuth_offset for i in model.info])
+        self._groups = [(g, [k for k, i in enumerate(model.info) if i.group == g])
+                        for g in dict.fromkeys(i.group for i in model.info)]
+        self.forces = self.moments = None
+
+    def _at_wind(self, wind):
+        if self._cache[0] != wind:
+            self._cache = (wind, {g: t.at_wind(wind) for g, t in self.tables.items()})
+        return self._cache[1]
+
+    def __call__(self, model: VawtModel, t: float) -> None:
+        wind = float(self.wind(t))
+        tabs = self._at_wind(wind)
+        psi = model.rotor_azimuth() + model.rotor_speed() * self.h
+        states = model.blade_states() if self.frame == "deformed" else model.reference_states()
+        forces, moments = [], []
+        for g, idx in self._groups:
+            fn, ft, m = tabs[g].evaluate(psi + self._offsets[idx])      # (blades, p) each
+            for row, k in enumerate(idx):
+                R, L = states[k].rotation, model.info[k].length
+                # c2 frames: x to the leading edge (direction of motion), y = -n, z the span
+                forces.append((k, (L * ft[row])[:, None] * R[:, :, 0]
+                               - (L * fn[row])[:, None] * R[:, :, 1]))
+                moments.append((L * m[row])[:, None] * R[:, :, 2])
+        order = np.argsort([k for k, _ in forces])
+        forces = [forces[i][1] for i in order]
+        moments = [moments[i] for i in order]
+        model.apply_blade_loads(forces, moments)
+        self.forces, self.moments = forces, moments
+
+
+class StreamtubeCoupling:
+    """Live streamtube loads at the deformed load points, with the structural velocities.
+
+    The induction is solved by the double-multiple streamtube model for the current wind and
+    rotor speed and reused until either changes by more than ``tolerance`` (relative).
+    """
+
+    def __init__(self, model: VawtModel, wind, n_slices: int = 40, n_azimuth: int = 36,
+                 tolerance: float = 0.005):
+        self.model = model
+        self.wind = _wind_of(wind)
+        rotors = rotors_from_definition(model.defn, n_slices)
+        self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance)
+                      for g, r in zip(model.defn.groups, rotors)}
+        self.forces = self.moments = None
+
+    def __call__(self, model: VawtModel, t: float) -> None:
+        wind = float(self.wind(t))
+        omega = abs(model.rotor_speed())
+        forces, moments = [], []
+        for info, st in zip(model.info, model.blade_states()):
+            f, m = self.loads[info.group].loads(wind, omega, st.position, st.rotation,
+                                                st.velocity, info.length, info.chord)
+            forces.append(f)
+            moments.append(m)
+        model.apply_blade_loads(forces, moments)
+        self.forces, self.moments = forces, moments
+
+
+def make_coupling(model: VawtModel, source: str, wind, tables: LoadTables | None = None,
+                  frame: str = "deformed", h: float = 0.0) -> Callable:
+    """The pre-step update for ``source`` = 'tables' (needs ``tables``) or 'streamtube'."""
+    if source == "tables":
+        if tables is None:
+            raise ValueError("tabulated loads need a LoadTables object")
+        return TabulatedLoads(model, tables, wind, frame, h)
+    if source == "streamtube":
+        return StreamtubeCoupling(model, wind)
+    raise ValueError(f"unknown load source {source!r}; choose 'tables' or 'streamtube'")

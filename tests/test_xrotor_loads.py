@@ -1,0 +1,257 @@
+"""X-Rotor loads: azimuth x wind load tables (format, interpolation, generation), their
+injection at the blade markers, and D2.6's imposed-rotation torque extraction."""
+import contextlib
+import io
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from aero.tables import GroupLoadTable, LoadTables, read_load_tables, streamtube_tables
+from aero.vawt import dms, rotors_from_definition
+from turbines import load_turbine
+from turbines.bodies import BodyOptions
+from turbines.errors import DefinitionError
+
+W, OMEGA = 12.5, 0.83
+
+
+@pytest.fixture(scope="module")
+def xrotor():
+    return load_turbine("xrotor")
+
+
+@pytest.fixture(scope="module")
+def dms_torque(xrotor):
+    return sum(dms(r, W, OMEGA).torque for r in rotors_from_definition(xrotor, 40))
+
+
+@pytest.fixture(scope="module")
+def tables(xrotor):
+    return streamtube_tables(xrotor, [10.0, W, 15.0], OMEGA)
+
+
+def _synthetic(n_az=36):
+    az = np.radians(np.arange(n_az) * 360.0 / n_az)
+    arc = np.array([1.0, 2.0])
+    wind = np.array([8.0, 12.0])
+    # fn = (1 + point) * cos(psi) * wind, ft = sin(psi) + wind, m = point + 10 * wind
+    P, A, V = np.meshgrid(np.arange(2), az, wind, indexing="ij")
+    return LoadTables({"g": GroupLoadTable("g", arc, az, wind, np.array([0.5, 0.6]),
+                                           (1 + P) * np.cos(A) * V, np.sin(A) + V,
+                                           P + 10.0 * V)})
+
+
+# ---------------------------------------------------------------- file format
+def test_table_roundtrip_and_d26_convention(tmp_path):
+    t = _synthetic()
+    path = t.write(tmp_path / "loads.csv")
+    back = read_load_tables(path)["g"]
+    ref = t["g"]
+    for k in ("arc", "azimuth", "wind", "omega", "fn", "ft", "m"):
+        np.testing.assert_allclose(getattr(back, k), getattr(ref, k), atol=1e-9)
+    # a table written by another tool in D2.6's convention (wind from 90 deg): shifted 90 deg
+    df = pd.read_csv(path, comment="#")
+    df["azimuth_deg"] = np.mod(df["azimuth_deg"] - 90.0, 360.0)
+    df.to_csv(tmp_path / "d26.csv", index=False)
+    d26 = read_load_tables(tmp_path / "d26.csv", azimuth_convention="d26")["g"]
+    np.testing.assert_allclose(d26.fn, ref.fn, atol=1e-9)
+
+
+@pytest.mark.parametrize("breakage, match", [
+    (lambda df: df.drop(columns="ft_n_m"), "ft_n_m"),
+    (lambda df: df.assign(fn_n_m=df["fn_n_m"].where(df.index != 5, np.nan)), "fn_n_m"),
+    (lambda df: df.iloc[:-1], "incomplete"),
+    (lambda df: df.assign(azimuth_deg=df["azimuth_deg"].where(df.index != 3, 360.0)),
+     "azimuth"),
+    (lambda df: df.assign(omega_rad_s=df["omega_rad_s"] + 0.01 * (df["arc_m"] > 1.5)),
+     "omega_rad_s"),
+    (lambda df: df.assign(wind_m_s=df["wind_m_s"].where(df.index != 0, -1.0)), "wind_m_s"),
+])
+def test_bad_tables_name_file_and_field(tmp_path, breakage, match):
+    path = _synthetic().write(tmp_path / "loads.csv")
+    df = breakage(pd.read_csv(path, comment="#"))
+    bad = tmp_path / "bad.csv"
+    df.to_csv(bad, index=False)
+    with pytest.raises(DefinitionError, match=match) as exc:
+        read_load_tables(bad)
+    assert "bad.csv" in str(exc.value)
+
+
+def test_missing_table_file_and_unknown_convention(tmp_path):
+    with pytest.raises(DefinitionError, match="not found"):
+        read_load_tables(tmp_path / "nope.csv")
+    path = _synthetic().write(tmp_path / "loads.csv")
+    with pytest.raises(DefinitionError, match="azimuth_convention"):
+        read_load_tables(path, azimuth_convention="adams")
+
+
+# ---------------------------------------------------------------- interpolation
+def test_periodic_azimuth_and_linear_wind_interpolation():
+    t = _synthetic(36)["g"]            # 10 deg grid
+    # between 350 deg and 360 = 0 deg (wrap), at the tabulated wind 12 m/s, by hand
+    psi = np.radians(356.0)
+    fn, ft, m = t.evaluate(psi, wind=12.0)
+    w = 6.0 / 10.0
+    f350, f0 = np.cos(np.radians(350.0)), 1.0
+    assert fn[1] == pytest.approx(2 * 12.0 * ((1 - w) * f350 + w * f0), rel=1e-12)
+    assert ft[0] == pytest.approx((1 - w) * np.sin(np.radians(350.0)) + 12.0, rel=1e-12)
+    # periodic: psi and psi + 2 pi k agree; negative azimuths too
+    np.testing.assert_allclose(t.evaluate(psi - 4 * np.pi, 12.0)[0], fn, rtol=1e-12)
+    # linear in wind between 8 and 12 m/s: m = point + 10 V exactly
+    _, _, m10 = t.evaluate(np.radians(20.0), wind=10.0)
+    np.testing.assert_allclose(m10, [100.0, 101.0], rtol=1e-12)
+    # vectorised over blades: one row per azimuth
+    fns = t.evaluate(np.radians([20.0, 200.0]), 12.0)[0]
+    assert fns.shape == (2, 2)
+    np.testing.assert_allclose(fns[1], t.evaluate(np.radians(200.0), 12.0)[0])
+    with pytest.raises(ValueError, match="outside"):
+        t.evaluate(0.0, wind=20.0)
+
+
+def test_generated_tables_integrate_to_the_streamtube_torque(xrotor, tables, dms_torque):
+    """By hand from the tables: B x azimuth mean of sum (r F_t + M cos(delta)) L over the
+    load points equals the double-multiple streamtube torque within 0.5 % (slices
+    interpolated to the points)."""
+    total = 0.0
+    for g in xrotor.groups:
+        t = tables[g.name]
+        fn, ft, m = (a[:, :, 1] for a in (t.fn, t.ft, t.m))           # 12.5 m/s column
+        r = g.root[0] + t.arc * np.sin(g.inclination_rad)
+        L = g.length_m / len(t.arc)
+        per_az = (r[:, None] * ft + m * np.cos(g.inclination_rad)).sum(0) * L
+        total += g.count * per_az.mean()
+    assert total == pytest.approx(dms_torque, rel=0.005)
+    assert tables["upper"].omega[1] == OMEGA and len(tables["upper"].arc) == 72
+    assert len(tables["lower"].arc) == 67
+    assert np.degrees(np.diff(tables["upper"].azimuth)).max() <= 5.0 + 1e-9
+
+
+# ---------------------------------------------------------------- injection
+def test_tabulated_loads_directions_and_frames(xrotor, tables):
+    """At a rigid rotor: the force on each point is L (ft e_psi + fn n) with the blade's own
+    azimuth, identical in the deformed and undeformed frames; the model's aero torque is the
+    sum of r x F about the axis."""
+    from loads.vawt import TabulatedLoads
+    from turbines.vawt_assembly import VawtModel, VawtOptions
+    m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), azimuth_deg=30.0,
+                                      gravity=False))
+    c = TabulatedLoads(m, tables, W, frame="deformed")
+    c(m, 0.0)
+    f_def = [f.copy() for f in c.forces]
+    cu = TabulatedLoads(m, tables, W, frame="undeformed")
+    cu(m, 0.0)
+    for a, b in zip(f_def, cu.forces):
+        np.testing.assert_allclose(a, b, atol=1e-6 * np.abs(a).max())
+    psi0 = np.radians(30.0)
+    for info, F, st in zip(m.info, f_def, m.blade_states()):
+        g = xrotor.group(info.group)
+        psi = psi0 + info.azimuth_offset
+        e_psi = np.array([-np.sin(psi), np.cos(psi), 0.0])
+        e_r = np.array([np.cos(psi), np.sin(psi), 0.0])
+        d = g.inclination_rad
+        n = np.cos(d) * e_r - np.sin(d) * np.array([0.0, 0.0, 1.0])
+        fn, ft, _ = tables[info.group].evaluate(psi, W)
+        expect = info.length[:, None] * (ft[:, None] * e_psi + fn[:, None] * n)
+        np.testing.assert_allclose(F, expect, atol=1e-9 * np.abs(expect).max())
+    q = sum(float(np.sum(st.position[:, 0] * F[:, 1] - st.position[:, 1] * F[:, 0]))
+            for F, st in zip(f_def, m.blade_states()))
+    assert m.aero_torque() == pytest.approx(q, rel=1e-12)
+
+
+def test_load_table_must_match_the_load_points(xrotor, tables):
+    from loads.vawt import TabulatedLoads
+    from turbines.vawt_assembly import VawtModel, VawtOptions
+    m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"),
+                                      load_points={"upper": 30}))
+    with pytest.raises(ValueError, match="load points"):
+        TabulatedLoads(m, tables, W)
+
+
+# ---------------------------------------------------------------- the D2.6 procedure
+def test_cli_torque_rigid_reproduces_the_streamtube_torque(dms_torque, tmp_path):
+    """D2.6 procedure with rigid blades (CLI, JSON): the extracted mean torque equals the
+    streamtube model's steady torque within 1 %; in the free run with that torque the mean
+    speed stays within 0.2 % of 0.83 rad/s over at least 5 revolutions."""
+    from loads.cli import main
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["torque", "xrotor", "--wind", "12.5", "--omega", "0.83", "--blades",
+                     "rigid", "--json", "--quiet", "--out", str(tmp_path)]) == 0
+    out = json.loads(buf.getvalue())
+    r = out["results"][0]
+    for key in ("mean_torque_Nm", "power_W", "mean_speed_rad_s", "speed_ripple_rad_s",
+                "revolutions"):
+        assert key in r
+    assert r["blade_model"] == "rigid" and r["converged"]
+    assert r["mean_torque_Nm"] == pytest.approx(dms_torque, rel=0.01)
+    assert r["imposed_torque_Nm"] == pytest.approx(dms_torque, rel=0.01)
+    assert r["power_W"] == pytest.approx(r["mean_torque_Nm"] * 0.83, rel=1e-12)
+    assert abs(r["mean_speed_rad_s"] - 0.83) <= 0.002 * 0.83
+    assert r["revolutions"] >= 5.0
+    assert 0 < r["speed_ripple_rad_s"] < 0.1 * 0.83
+    for name in ("torque_vs_azimuth.png", "torque_speed_history.png", "comparison.csv",
+                 "torque_vs_azimuth_rigid.csv", "free_rigid.csv", "summary.json"):
+        assert (tmp_path / name).is_file()
+    tva = pd.read_csv(tmp_path / "torque_vs_azimuth_rigid.csv", comment="#")
+    assert len(tva) == 72 and tva["rotorTorque"].mean() == pytest.approx(dms_torque, rel=0.01)
+
+
+def test_live_streamtube_loads_rigid_rotor(dms_torque):
+    """Live streamtube loads on the rigid imposed rotor (induction from the double-multiple
+    streamtube model, relative flow from each marker's motion): mean torque over whole
+    revolutions within 1 % of the steady streamtube torque."""
+    from loads.procedures import TorqueCase, _build, _Integrator
+    case = TorqueCase(blade="rigid", loads="streamtube", gravity=False, ramp_revolutions=0.0)
+    _, model, coupling = _build(case)
+    T = 2 * np.pi / OMEGA
+    n = int(round(T / case.h))
+    model.run(0.25 * T, h=case.h, on_step=coupling)
+    step = _Integrator(coupling, case.h)
+    model.run(2 * n * case.h, h=case.h, on_step=step)
+    assert step.q_int / (2 * n * case.h) == pytest.approx(dms_torque, rel=0.01)
+    assert coupling.loads["upper"].solves == 1     # speed held: induction solved once
+
+
+def test_torque_case_rejects_bad_input():
+    from loads.procedures import TorqueCase
+    with pytest.raises(ValueError, match="omega"):
+        TorqueCase(omega=-1.0)
+    with pytest.raises(ValueError, match="loads"):
+        TorqueCase(loads="bem")
+    with pytest.raises(DefinitionError, match="ancf"):
+        from turbines.vawt_assembly import VawtOptions
+        VawtOptions(blade=BodyOptions(model="ancf"))
+
+
+@pytest.mark.slow
+def test_flexible_cms_procedure_holds_speed_and_loses_torque(dms_torque):
+    """cms blades: the procedure reaches a periodic response, the free run with the
+    corrected constant torque keeps the mean speed within 0.2 % over 5 revolutions, and the
+    flexible rotor delivers less torque than the rigid one (the blades bend outward by tens
+    of metres, which changes where and in which direction the tabulated loads act)."""
+    from loads.procedures import TorqueCase, imposed_rotation_torque
+    r = imposed_rotation_torque(TorqueCase(blade="cms"))
+    assert r.converged and r.status == "completed"
+    assert abs(r.mean_speed_rad_s - OMEGA) <= 0.002 * OMEGA and r.revolutions >= 5
+    assert r.mean_torque_nm < 0.98 * dms_torque
+    assert r.free["tipOutward_upper1"].mean() > 5.0
+
+
+@pytest.mark.slow
+def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load(xrotor):
+    """Quasi-static check of the flexible models against each other: after a slow ramp to
+    0.83 rad/s without aerodynamic loads, the geometrically exact beam and the cms blade
+    agree on the mean outward tip displacement within 5 %."""
+    from turbines.vawt_assembly import VawtModel, VawtOptions
+    out = {}
+    for model in ("cms", "beam"):
+        m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model=model), ramp_s=20.0))
+        m.scale_blade_damping(10.0)
+        df = m.run(30.0, h=0.02, output_dt=0.1)
+        last = df[df["time"] > 22.0]
+        out[model] = (last["tipOutward_upper1"].mean(), last["tipOutward_lower1"].mean())
+    for a, b in zip(out["cms"], out["beam"]):
+        assert a == pytest.approx(b, rel=0.05)
+    assert out["cms"][0] > 5.0
