@@ -1,8 +1,10 @@
 """D2.6's imposed-rotation torque extraction for a VAWT rotor, as one call.
 
 1. Imposed rotation: the rotor speed is ramped smoothly to Omega and held by a constraint while
-   the aerodynamic loads act; the blades' damping is raised during the ramp and one more
-   revolution (``settle_damping``) so that start-up transients die out quickly, then restored.
+   the aerodynamic loads act. Flexible blades start with their damping raised
+   (``settle_damping`` times) for the ramp and one revolution, then lowered geometrically to
+   the nominal value over ``settle_revolutions`` revolutions, so that lightly damped modes
+   near a rotor harmonic grow into their periodic response instead of beating for minutes.
 2. The run goes on revolution by revolution until the response is periodic: the mean
    constraint torque over the last ``average_revolutions`` whole revolutions changes by less
    than ``periodic_tol`` over two more revolutions (:func:`_periodic`). That mean is the
@@ -46,6 +48,10 @@ class TorqueCase:
     ``blade`` body model, ``loads`` 'tables' (generated from the streamtube model unless
     ``tables`` is given) or 'streamtube' (live), ``frame`` where tabulated loads act
     ('deformed' or 'undeformed'). Times in seconds, speeds in rad/s, wind in m/s.
+
+    The default step h = 0.04 s is converged for tabulated loads: with cms blades the mean
+    torque over revolutions 10-30 of the periodic state is 7470 kN m at h = 0.04 s and
+    7457 kN m at 0.02 s (0.17 %; ``benchmarks/xrotor_speed.py --accuracy`` and docs/xrotor.md).
     """
 
     turbine: str = "xrotor"
@@ -58,12 +64,13 @@ class TorqueCase:
     frame: str = "deformed"
     gravity: bool = True
     damping: dict = field(default_factory=lambda: dict(XROTOR_DAMPING))
-    h: float = 0.02
+    h: float = 0.04
     ramp_revolutions: float = 1.5
     settle_damping: float = 10.0
-    min_revolutions: int = 8
+    settle_revolutions: int = 6
+    min_revolutions: int = 12
     max_revolutions: int = 40
-    periodic_tol: float = 0.003
+    periodic_tol: float = 0.001
     average_revolutions: int = 6
     free_revolutions: float = 5.0
     speed_tol: float = 0.002
@@ -164,7 +171,7 @@ def release_offset(torque: np.ndarray, h: float) -> int:
     return int(np.argmin(np.abs(G - G.mean())))
 
 
-def _build(case: TorqueCase):
+def _build(case: TorqueCase, h: float | None = None):
     defn = load_turbine(case.turbine, case.variant)
     T = 2 * np.pi / case.omega
     bopt = BodyOptions(model=case.blade, damping=case.damping)
@@ -174,7 +181,8 @@ def _build(case: TorqueCase):
     if case.loads == "tables" and tables is None:
         tables = streamtube_tables(defn, [case.wind], case.omega,
                                    points={i.group: len(i.arc) for i in model.info})
-    coupling = make_coupling(model, case.loads, case.wind, tables, case.frame, case.h)
+    coupling = make_coupling(model, case.loads, case.wind, tables, case.frame,
+                             case.h if h is None else h)
     return defn, model, coupling
 
 
@@ -182,11 +190,16 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     """Run D2.6's procedure (module docstring) for ``case``. ``progress(message)`` is called
     once per revolution. A run that diverges returns what it computed with ``status`` set."""
     t_wall = _time.time()
-    defn, model, coupling = _build(case)
     T = 2 * np.pi / case.omega
-    h, step = case.h, _Integrator(coupling, case.h)
-    n_rev = int(round(T / h))
-    T_run = n_rev * h                       # whole steps per revolution
+    n_rev = max(1, int(round(T / case.h)))
+    defn, model, coupling = _build(case, T / n_rev)
+    # a step that divides the revolution exactly: whole-revolution means then sample the
+    # periodic signal over exactly one period (with round(T / h) steps of the requested h the
+    # window misses or repeats part of a step, 0.2 % of the torque at h = 0.04 s)
+    n_rev = max(1, int(round(T / case.h)))
+    h = T / n_rev
+    T_run = T
+    step = _Integrator(coupling, h)
     say = progress or (lambda msg: None)
 
     def run(duration, integ=True):
@@ -194,11 +207,20 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
                        output_dt=case.output_dt)
         return df.attrs["status"]
 
-    # 1. ramp with raised damping, one settling revolution
-    if case.settle_damping > 1:
+    # 1. ramp with raised damping, then lower it revolution by revolution (geometrically):
+    # slowly enough that lightly damped modes near a rotor harmonic build up their periodic
+    # response instead of starting a beat that decays at the nominal damping
+    flexible = case.blade != "rigid" and case.settle_damping > 1
+    if flexible:
         model.scale_blade_damping(case.settle_damping)
     status = run(case.ramp_revolutions * T + T_run)
-    if case.settle_damping > 1:
+    if flexible:
+        for k in range(1, case.settle_revolutions + 1):
+            if status != "completed":
+                break
+            model.scale_blade_damping(case.settle_damping ** (1 - k / case.settle_revolutions))
+            status = run(T_run)
+            say(f"{case.blade}: settling revolution {k}/{case.settle_revolutions}")
         model.scale_blade_damping(1.0)
     means = []
     # 2. whole revolutions until periodic
@@ -229,7 +251,7 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     saved = model.save_state()
     n_rec = len(model._records)
     J = float(rotor_mass_properties(defn).loc["rotor", "Izz_kgm2"])
-    n_free = int(np.ceil(case.free_revolutions * n_rev))
+    n_free = int(np.ceil(1.02 * case.free_revolutions * n_rev))   # at least that many turns
     T_free = n_free * h
     trials, Q = [], Q0
     free_df = None

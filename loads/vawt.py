@@ -66,9 +66,13 @@ class TabulatedLoads:
                     f"VawtOptions.load_points or regenerate the table)")
             self.tables[info.group] = tab
         self._cache = (None, None)
-        self._offsets = np.array([i.azimuth_offset for i in model.info])
-        self._groups = [(g, [k for k, i in enumerate(model.info) if i.group == g])
-                        for g in dict.fromkeys(i.group for i in model.info)]
+        # per group (definition order, as the model's group arrays): name, blade azimuth
+        # offsets (B,) and strip lengths (B, points)
+        self._groups = []
+        for idx in model._group_index:
+            infos = [model.info[k] for k in idx]
+            self._groups.append((infos[0].group, np.array([i.azimuth_offset for i in infos]),
+                                 np.array([i.length for i in infos])))
         self.forces = self.moments = None
 
     def _at_wind(self, wind):
@@ -77,24 +81,24 @@ class TabulatedLoads:
         return self._cache[1]
 
     def __call__(self, model: VawtModel, t: float) -> None:
-        wind = float(self.wind(t))
-        tabs = self._at_wind(wind)
+        tabs = self._at_wind(float(self.wind(t)))
         psi = model.rotor_azimuth() + model.rotor_speed() * self.h
-        states = model.blade_states() if self.frame == "deformed" else model.reference_states()
+        groups = (model.group_states(velocities=False) if self.frame == "deformed"
+                  else model.reference_group_states())
         forces, moments = [], []
-        for g, idx in self._groups:
-            fn, ft, m = tabs[g].evaluate(psi + self._offsets[idx])      # (blades, p) each
-            for row, k in enumerate(idx):
-                R, L = states[k].rotation, model.info[k].length
-                # c2 frames: x to the leading edge (direction of motion), y = -n, z the span
-                forces.append((k, (L * ft[row])[:, None] * R[:, :, 0]
-                               - (L * fn[row])[:, None] * R[:, :, 1]))
-                moments.append((L * m[row])[:, None] * R[:, :, 2])
-        order = np.argsort([k for k, _ in forces])
-        forces = [forces[i][1] for i in order]
-        moments = [moments[i] for i in order]
-        model.apply_blade_loads(forces, moments)
+        for (name, offsets, L), st in zip(self._groups, groups):
+            fn, ft, m = tabs[name].evaluate(psi + offsets)               # (blades, points)
+            R = st.rotation[:, :L.shape[1]]
+            # c2 frames: x to the leading edge (direction of motion), y = -n, z along the span
+            forces.append((L * ft)[..., None] * R[..., 0] - (L * fn)[..., None] * R[..., 1])
+            moments.append((L * m)[..., None] * R[..., 2])
+        model.apply_group_loads(forces, moments)
         self.forces, self.moments = forces, moments
+
+    @property
+    def blade_forces(self) -> list:
+        """The last forces per blade (n, 3) [N], in the order of the model's ``info``."""
+        return [f for group in self.forces for f in group]
 
 
 class StreamtubeCoupling:

@@ -139,10 +139,10 @@ def test_tabulated_loads_directions_and_frames(xrotor, tables):
                                       gravity=False))
     c = TabulatedLoads(m, tables, W, frame="deformed")
     c(m, 0.0)
-    f_def = [f.copy() for f in c.forces]
+    f_def = [f.copy() for f in c.blade_forces]
     cu = TabulatedLoads(m, tables, W, frame="undeformed")
     cu(m, 0.0)
-    for a, b in zip(f_def, cu.forces):
+    for a, b in zip(f_def, cu.blade_forces):
         np.testing.assert_allclose(a, b, atol=1e-6 * np.abs(a).max())
     psi0 = np.radians(30.0)
     for info, F, st in zip(m.info, f_def, m.blade_states()):
@@ -203,14 +203,16 @@ def test_live_streamtube_loads_rigid_rotor(dms_torque):
     streamtube model, relative flow from each marker's motion): mean torque over whole
     revolutions within 1 % of the steady streamtube torque."""
     from loads.procedures import TorqueCase, _build, _Integrator
-    case = TorqueCase(blade="rigid", loads="streamtube", gravity=False, ramp_revolutions=0.0)
-    _, model, coupling = _build(case)
     T = 2 * np.pi / OMEGA
-    n = int(round(T / case.h))
-    model.run(0.25 * T, h=case.h, on_step=coupling)
-    step = _Integrator(coupling, case.h)
-    model.run(2 * n * case.h, h=case.h, on_step=step)
-    assert step.q_int / (2 * n * case.h) == pytest.approx(dms_torque, rel=0.01)
+    n = int(round(T / 0.02))                     # live loads: h = 0.02 s, whole revolutions
+    h = T / n
+    case = TorqueCase(blade="rigid", loads="streamtube", gravity=False, ramp_revolutions=0.0,
+                      h=h)
+    _, model, coupling = _build(case)
+    model.run(0.25 * T, h=h, on_step=coupling)
+    step = _Integrator(coupling, h)
+    model.run(2 * T, h=h, on_step=step)
+    assert step.q_int / (2 * T) == pytest.approx(dms_torque, rel=0.01)
     assert coupling.loads["upper"].solves == 1     # speed held: induction solved once
 
 
@@ -240,18 +242,28 @@ def test_flexible_cms_procedure_holds_speed_and_loses_torque(dms_torque):
 
 
 @pytest.mark.slow
-def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load(xrotor):
+def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load():
     """Quasi-static check of the flexible models against each other: after a slow ramp to
-    0.83 rad/s without aerodynamic loads, the geometrically exact beam and the cms blade
-    agree on the mean outward tip displacement within 5 %."""
+    0.83 rad/s without aerodynamic loads, the geometrically exact beam and the linear
+    floating-frame cms blade (with centrifugal geometric stiffness) agree on the mean
+    outward tip displacement within 2 % for the `stiff` variant (tips move 1.5-5 m). With the
+    baseline blades (upper tip 14 m out and 10 m down) the linear model departs from the
+    geometrically exact one as the deflection grows (measured +2.3 % upper, +5.4 % lower);
+    it must stay within 8 % and the difference must grow with the deflection."""
     from turbines.vawt_assembly import VawtModel, VawtOptions
     out = {}
-    for model in ("cms", "beam"):
-        m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model=model), ramp_s=20.0))
-        m.scale_blade_damping(10.0)
-        df = m.run(30.0, h=0.02, output_dt=0.1)
-        last = df[df["time"] > 22.0]
-        out[model] = (last["tipOutward_upper1"].mean(), last["tipOutward_lower1"].mean())
-    for a, b in zip(out["cms"], out["beam"]):
-        assert a == pytest.approx(b, rel=0.05)
-    assert out["cms"][0] > 5.0
+    for variant in ("stiff", None):
+        defn = load_turbine("xrotor", variant)
+        for model in ("cms", "beam"):
+            m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model), ramp_s=20.0))
+            m.scale_blade_damping(10.0)
+            df = m.run(30.0, h=0.02, output_dt=0.1)
+            last = df[df["time"] > 22.0]
+            out[variant, model] = np.array([last["tipOutward_upper1"].mean(),
+                                            last["tipOutward_lower1"].mean()])
+    rel_stiff = out["stiff", "cms"] / out["stiff", "beam"] - 1
+    rel_base = out[None, "cms"] / out[None, "beam"] - 1
+    assert np.all(np.abs(rel_stiff) < 0.02)
+    assert np.all(np.abs(rel_base) < 0.08)
+    assert np.all(np.abs(rel_base) > np.abs(rel_stiff))
+    assert out[None, "cms"][0] > 2.5 * out["stiff", "cms"][0]      # EI x 3: about 1/3

@@ -835,24 +835,33 @@ class Foreshortening:
     def __init__(self, fe: BeamFE, basis, arc):
         shapes = basis.reshape(fe.n_nodes, 6, -1)[:, :3]                    # (N,3,nm)
         D = np.diff(shapes, axis=0)                                         # (E,3,nm)
-        self._E = D.shape[0]
-        self._D = D.reshape(-1, D.shape[-1]).T.copy()                       # (nm, 3E)
+        nm = D.shape[-1]
         chord = np.diff(fe.position, axis=0)
         self.L = np.linalg.norm(chord, axis=1)
         self.t = chord / self.L[:, None]
         span = np.diff(fe.arc)
         self.W = np.clip((np.asarray(arc)[:, None] - fe.arc[None, :-1]) / span[None], 0.0, 1.0)
+        # the shortening of element e is a quadratic form in q: c_e = q^T H_e q with
+        # H_e = -D_e^T (I - t t^T) D_e / (2 L_e); stored as (E, nm^2) for one matmul per step
+        P = np.eye(3)[None] - self.t[:, :, None] * self.t[:, None, :]
+        H = -np.einsum("eim,eij,ejn->emn", D, P, D) / (2 * self.L)[:, None, None]
+        self._H = H.reshape(len(self.L), nm * nm)
+        # station correction per element shortening: (3 n, E), rows x, y, z of every station
+        self._Wt = np.concatenate([self.W * self.t[None, :, k] for k in range(3)])
+        self._n = len(self.W)
 
-    def __call__(self, q, qd):
+    def __call__(self, q, qd=None):
         """Position and velocity corrections (..., n, 3) [m, m/s] for modal coordinates
-        q, qd (..., nm)."""
-        q, qd = np.asarray(q, float), np.asarray(qd, float)
-        du = (q @ self._D).reshape(q.shape[:-1] + (self._E, 3))
-        dv = (qd @ self._D).reshape(du.shape)
-        a, ad = (du * self.t).sum(-1), (dv * self.t).sum(-1)
-        c = -((du * du).sum(-1) - a * a) / (2 * self.L)                    # (..., E)
-        cd = -((du * dv).sum(-1) - a * ad) / self.L
-        return self.W @ (c[..., None] * self.t), self.W @ (cd[..., None] * self.t)
+        q, qd (..., nm); the velocity correction is None without ``qd``."""
+        q = np.asarray(q, float)
+        qq = (q[..., :, None] * q[..., None, :]).reshape(q.shape[:-1] + (-1,))
+        shape = q.shape[:-1] + (3, self._n)
+        dp = np.swapaxes(((qq @ self._H.T) @ self._Wt.T).reshape(shape), -1, -2)
+        if qd is None:
+            return dp, None
+        qv = (q[..., :, None] * np.asarray(qd, float)[..., None, :]).reshape(qq.shape)
+        cd = 2 * (qv @ self._H.T)                                           # H_e symmetric
+        return dp, np.swapaxes((cd @ self._Wt.T).reshape(shape), -1, -2)
 
 
 def _reduced_modes(K, M, families):
@@ -1170,6 +1179,7 @@ class CmsBladeSet:
         self._U = self.u.reshape(3 * n, nm)
         self._Rs = self.r.reshape(3 * n, nm)
         self._fs = b0.foreshortening
+        self._identity_frames = bool(np.allclose(self.frames, np.eye(3), atol=1e-14))
 
     def kinematics(self, mbs):
         out = [[], [], [], [], [], []]
@@ -1182,22 +1192,31 @@ class CmsBladeSet:
                 lst.append(v)
         return [np.array(x) for x in out]
 
-    def states(self, mbs):
-        """(position, rotation, velocity, angular_velocity) arrays (B, n, ...), global."""
+    def states(self, mbs, velocities: bool = True):
+        """(position, rotation, velocity, angular_velocity) arrays (B, n, ...), global; the
+        velocities are None unless ``velocities`` (tabulated loads need positions and frames
+        only)."""
         r, A, v, w, q, qd = self.kinematics(mbs)
         B, n = len(q), len(self.point)
         local = self.point + (q @ self._U.T).reshape(B, n, 3)        # body axes
-        rel_v = (qd @ self._U.T).reshape(B, n, 3)
         if self._fs is not None:
-            dp, dv = self._fs(q, qd)
-            local, rel_v = local + dp, rel_v + dv
+            dp, dv = self._fs(q, qd if velocities else None)
+            local = local + dp
         AT = A.transpose(0, 2, 1)
         arm = local @ AT
         theta = (q @ self._Rs.T).reshape(B, n, 3)
-        rot = A[:, None] @ (frames.rotation_from_vector(theta) @ self.frames)
-        vel = v[:, None] + _cross(w[:, None], arm) + rel_v @ AT
-        angvel = w[:, None] + (qd @ self._Rs.T).reshape(B, n, 3) @ AT
+        rot = frames.rotation_from_vector(theta)
+        if not self._identity_frames:
+            rot = rot @ self.frames
+        rot = A[:, None] @ rot
         self._cache = (r, A, q, arm)
+        if not velocities:
+            return r[:, None] + arm, rot, None, None
+        rel_v = (qd @ self._U.T).reshape(B, n, 3)
+        if self._fs is not None:
+            rel_v = rel_v + dv
+        vel = v[:, None] + _cross(np.broadcast_to(w[:, None], arm.shape), arm) + rel_v @ AT
+        angvel = w[:, None] + (qd @ self._Rs.T).reshape(B, n, 3) @ AT
         return r[:, None] + arm, rot, vel, angvel
 
     def apply_loads(self, mbs, force, moment):

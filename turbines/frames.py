@@ -152,10 +152,8 @@ def rotation_from_vector(theta) -> np.ndarray:
     x, y, z = theta[..., 0], theta[..., 1], theta[..., 2]
     a2 = x * x + y * y + z * z
     a = np.sqrt(a2)
-    small = a < 1e-6
-    safe = np.where(small, 1.0, a)
-    s = np.where(small, 1.0 - a2 / 6, np.sin(safe) / safe)
-    c = np.where(small, 0.5 - a2 / 24, (1 - np.cos(safe)) / safe**2)
+    s = np.sinc(a / np.pi)                            # sin(a) / a, 1 at a = 0
+    c = 0.5 * np.sinc(a / (2 * np.pi)) ** 2           # (1 - cos a) / a^2, 1/2 at a = 0
     # I + s K + c K^2 with K^2 = theta theta^T - a^2 I, written out (this runs every step)
     d = 1.0 - c * a2
     R = np.empty(theta.shape[:-1] + (3, 3))

@@ -62,6 +62,20 @@ class VawtOptions:
 
 
 @dataclass(frozen=True)
+class GroupStates:
+    """Station kinematics of one blade group, global: ``indices`` of its blades in
+    :attr:`VawtModel.info`, ``position`` (B, n, 3) [m], ``rotation`` (B, n, 3, 3) (global <-
+    c2), ``velocity`` (B, n, 3) [m/s] and ``angular_velocity`` (B, n, 3) [rad/s] (None when not
+    requested)."""
+
+    indices: list
+    position: np.ndarray
+    rotation: np.ndarray
+    velocity: np.ndarray | None
+    angular_velocity: np.ndarray | None
+
+
+@dataclass(frozen=True)
 class BladeInfo:
     """One blade of the model: ``name`` (e.g. ``upper1``), ``group``, index within the group,
     azimuth offset of its plane from the rotor x axis [rad], load-point ``arc`` [m], strip
@@ -138,7 +152,7 @@ class VawtModel(SimulationModel):
         if unknown:
             raise DefinitionError("unknown blade group", None, "load_points", sorted(unknown)[0])
         self.blades, self.info, self._sets = [], [], []
-        self._ref_point, self._ref_frame, self._tip_ref = [], [], []
+        self._ref_point, self._ref_frame, self._tip_ref, self._tip_frame = [], [], [], []
         w0 = np.array([0.0, 0.0, omega0])
         for gr in defn.groups:
             n = int(counts.get(gr.name, gr.load_points))
@@ -175,13 +189,22 @@ class VawtModel(SimulationModel):
                 self._ref_point.append(o + load.point @ Rb.T)
                 self._ref_frame.append(np.einsum("ij,njk->nik", Rb, load.frame))
                 self._tip_ref.append((o, Rb, tip.point[0]))
+                self._tip_frame.append(Rb @ tip.frame[0])
             self._sets.append(CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody)
                                                                for b in group_bodies) else None)
         self._n_load = [len(i.arc) for i in self.info]
         self._loads = [np.zeros((n, 3)) for n in self._n_load]
         self._moments = [np.zeros((n, 3)) for n in self._n_load]
         self._init_records()
-        self._states_key, self._state_version = None, 0
+        self._states_key, self._state_version, self._states_vel = None, 0, False
+        self._group_index, k0 = [], 0
+        for gr in defn.groups:
+            self._group_index.append(list(range(k0, k0 + gr.count)))
+            k0 += gr.count
+        # load buffers per group, the tip station included (it carries no load)
+        self._load_buf = [(np.zeros((len(ix), self._n_load[ix[0]] + 1, 3)),
+                           np.zeros((len(ix), self._n_load[ix[0]] + 1, 3)))
+                          for ix in self._group_index]
         mbs.Assemble()
 
     def settings(self, h: float, end: float, start: float = 0.0) -> exu.SimulationSettings:
@@ -274,21 +297,37 @@ class VawtModel(SimulationModel):
         if not keep_records:
             del self._records[n_rec:]
 
-    def _station_states(self) -> list[States]:
-        """States of every blade's stations (load points and tip), batched per group and
-        cached for the current state (loads and channels of one step share them)."""
+    def group_states(self, velocities: bool = True) -> list[GroupStates]:
+        """States of every blade's stations (load points, then the tip) as arrays per blade
+        group (blades, stations, ...), global; batched for cms blades and cached for the
+        current state, so loads and channels of one step share them. Without ``velocities``
+        the velocity fields are None (cheaper; tabulated loads need none)."""
         key = (self.time, self._state_version)
-        if self._states_key == key:
-            return self._states
+        if self._states_key == key and (self._states_vel or not velocities):
+            return self._gstates
         out = []
-        for bodies, bset in self._sets_iter():
+        for (bodies, bset), idx in zip(self._sets_iter(), self._group_index):
             if bset is not None:
-                p, rot, v, w = bset.states(self.mbs)
-                out += [States(position=p[j], rotation=rot[j], velocity=v[j],
-                               angular_velocity=w[j]) for j in range(len(bodies))]
+                p, rot, v, w = bset.states(self.mbs, velocities)
             else:
-                out += [b.states(self.mbs) for b in bodies]
-        self._states, self._states_key = out, key
+                sts = [b.states(self.mbs) for b in bodies]
+                p = np.array([x.position for x in sts])
+                rot = np.array([x.rotation for x in sts])
+                v = np.array([x.velocity for x in sts])
+                w = np.array([x.angular_velocity for x in sts])
+            out.append(GroupStates(idx, p, rot, v, w))
+        self._gstates, self._states_key, self._states_vel = out, key, velocities
+        return out
+
+    def _station_states(self, velocities: bool = True) -> list[States]:
+        """Per blade, all stations (load points and tip); velocities None unless asked."""
+        out = [None] * len(self.blades)
+        for g in self.group_states(velocities):
+            for j, k in enumerate(g.indices):
+                out[k] = States(position=g.position[j], rotation=g.rotation[j],
+                                velocity=None if g.velocity is None else g.velocity[j],
+                                angular_velocity=None if g.angular_velocity is None else
+                                g.angular_velocity[j])
         return out
 
     def blade_states(self) -> list[States]:
@@ -297,39 +336,52 @@ class VawtModel(SimulationModel):
                        angular_velocity=s.angular_velocity[:n])
                 for s, n in zip(self._station_states(), self._n_load)]
 
-    def reference_states(self) -> list[States]:
+    def reference_group_states(self) -> list[GroupStates]:
         """The load points of the undeformed blades turning with the rotor (the rigid rotating
-        frame), global: positions, c2 frames and velocities omega e_z x r."""
+        frame), per group as in :meth:`group_states`: positions, c2 frames, velocities."""
         psi, w = self.rotor_azimuth(), self.rotor_speed()
         R = frames.rotor_in_global(psi)
         out = []
-        for p, fr in zip(self._ref_point, self._ref_frame):
-            pos = p @ R.T
-            vel = w * np.column_stack([-pos[:, 1], pos[:, 0], np.zeros(len(pos))])
-            out.append(States(position=pos, rotation=np.einsum("ij,njk->nik", R, fr),
-                              velocity=vel, angular_velocity=np.tile([0.0, 0.0, w], (len(p), 1))))
+        for idx in self._group_index:
+            p = np.array([self._ref_point[k] for k in idx]) @ R.T
+            fr = R @ np.array([self._ref_frame[k] for k in idx])
+            vel = w * np.stack([-p[..., 1], p[..., 0], np.zeros(p.shape[:-1])], -1)
+            out.append(GroupStates(idx, p, fr, vel, np.broadcast_to([0.0, 0.0, w], p.shape)))
         return out
+
+    def reference_states(self) -> list[States]:
+        """Per blade, :meth:`reference_group_states`."""
+        out = [None] * len(self.blades)
+        for g in self.reference_group_states():
+            for j, k in enumerate(g.indices):
+                out[k] = States(position=g.position[j], rotation=g.rotation[j],
+                                velocity=g.velocity[j], angular_velocity=g.angular_velocity[j])
+        return out
+
+    def apply_group_loads(self, forces, moments) -> None:
+        """Set the loads at the load points per group: ``forces``, ``moments`` lists (one per
+        group, in definition order) of arrays (blades, load points, 3) [N, N m], global."""
+        self.group_states(velocities=False)      # the batched loads use the current arms
+        for g, ((bodies, bset), idx) in enumerate(zip(self._sets_iter(), self._group_index)):
+            n = self._n_load[idx[0]]
+            F, M = self._load_buf[g]
+            F[:, :n] = forces[g]
+            M[:, :n] = 0.0 if moments is None else moments[g]
+            for j, k in enumerate(idx):
+                self._loads[k], self._moments[k] = F[j, :n], M[j, :n]
+            if bset is not None:
+                bset.apply_loads(self.mbs, F, M)
+            else:
+                for j, b in enumerate(bodies):
+                    b.apply_loads(self.mbs, F[j], M[j])
 
     def apply_blade_loads(self, forces, moments=None) -> None:
         """Set forces (n,3) [N] and moments (n,3) [N m] at each blade's load points, global
         (one array per blade, in the order of :attr:`info`)."""
-        self._station_states()       # the batched loads use the current station arms
-        k0 = 0
-        for bodies, bset in self._sets_iter():
-            nb = len(bodies)
-            f = [np.asarray(forces[k0 + j], float) for j in range(nb)]
-            m = [np.zeros_like(f[j]) if moments is None else np.asarray(moments[k0 + j], float)
-                 for j in range(nb)]
-            for j in range(nb):
-                self._loads[k0 + j], self._moments[k0 + j] = f[j], m[j]
-            pad = np.zeros((1, 3))        # the tip station carries no load
-            if bset is not None and hasattr(bset, "_cache"):
-                bset.apply_loads(self.mbs, np.array([np.vstack([x, pad]) for x in f]),
-                                 np.array([np.vstack([x, pad]) for x in m]))
-            else:
-                for j, b in enumerate(bodies):
-                    b.apply_loads(self.mbs, np.vstack([f[j], pad]), np.vstack([m[j], pad]))
-            k0 += nb
+        fg = [np.array([forces[k] for k in idx], float) for idx in self._group_index]
+        mg = None if moments is None else [np.array([moments[k] for k in idx], float)
+                                           for idx in self._group_index]
+        self.apply_group_loads(fg, mg)
 
     def _sets_iter(self):
         k0 = 0
@@ -340,7 +392,7 @@ class VawtModel(SimulationModel):
     def aero_torque(self) -> float:
         """Torque [N m] of the applied blade loads about the rotor axis (+z)."""
         q = 0.0
-        for st, f, m in zip(self._station_states(), self._loads, self._moments):
+        for st, f, m in zip(self._station_states(False), self._loads, self._moments):
             p = st.position[:len(f)]
             q += float(np.sum(p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0]) + m[:, 2].sum())
         return q
@@ -352,9 +404,22 @@ class VawtModel(SimulationModel):
         inward, z_b along the blade."""
         R = frames.rotor_in_global(self.rotor_azimuth())
         out = []
-        for st, (o, Rb, tip0) in zip(self._station_states(), self._tip_ref):
+        for st, (o, Rb, tip0) in zip(self._station_states(False), self._tip_ref):
             tip = st.position[-1]
             out.append((R @ Rb).T @ (tip - R @ o) - tip0)
+        return np.array(out)
+
+    def tip_twists(self) -> np.ndarray:
+        """(blades,) elastic twist of each tip section about its span axis [rad], positive
+        turning the leading edge towards n = x_b x z_b (outward for the upper blades, like
+        positive pitch), relative to the undeformed section turning with the rotor."""
+        R = frames.rotor_in_global(self.rotor_azimuth())
+        out = []
+        for st, F0 in zip(self._station_states(False), self._tip_frame):
+            rel = st.rotation[-1] @ (R @ F0).T          # current <- reference, global axes
+            theta = 0.5 * np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0],
+                                    rel[1, 0] - rel[0, 1]])
+            out.append(-float(theta @ st.rotation[-1][:, 2]))
         return np.array(out)
 
     def channels(self, time: float | None = None) -> dict:
@@ -372,10 +437,13 @@ class VawtModel(SimulationModel):
             off = info.azimuth_offset
             ch[f"tipOutward_{info.name}"] = float(dr[0] * np.cos(off) + dr[1] * np.sin(off))
             ch[f"tipUp_{info.name}"] = float(dr[2])
+        for info, tw in zip(self.info, self.tip_twists()):
+            ch[f"tipTwist_{info.name}"] = float(tw)
         return ch
 
     def channel_units(self, columns) -> dict:
-        return {c: CHANNEL_UNITS.get(c, "m" if c.startswith("tip") else "") for c in columns}
+        return {c: CHANNEL_UNITS.get(c, "rad" if c.startswith("tipTwist") else
+                                     "m" if c.startswith("tip") else "") for c in columns}
 
     # ------------------------------------------------------------------ mass properties
     def mass_properties(self) -> pd.DataFrame:

@@ -1,0 +1,82 @@
+"""Speed of the flexible X-Rotor with tabulated loads (target from the issue: >= 30 simulated
+s per wall s for cms blades on 2 cores), and what the time step costs in accuracy.
+
+Part 1 times 60 s of the imposed-rotation phase at 0.83 rad/s, 12.5 m/s, gravity, loads from
+the streamtube tables in the deformed frames, channels every 0.1 s, for each blade model and
+time step (best of ``repeats`` runs; throughput on a shared machine drifts 20-30 %).
+Part 2 (``--accuracy``) runs the whole D2.6 procedure with cms blades at h = 0.04, 0.02 and
+0.01 s and prints the extracted torque against the finest step.
+
+Run: python benchmarks/xrotor_speed.py [--accuracy] [--repeats N]. Prints tables; not a test.
+"""
+import argparse
+import time
+
+import numpy as np
+
+from aero.tables import streamtube_tables
+from loads.vawt import TabulatedLoads
+from turbines import load_turbine
+from turbines.bodies import BodyOptions
+from turbines.vawt_assembly import VawtModel, VawtOptions
+
+DURATION = 60.0
+
+
+def timed(defn, tables, model, h, threads, repeats):
+    best, per_step = None, None
+    for _ in range(repeats):
+        m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model), threads=threads))
+        c = TabulatedLoads(m, tables, 12.5, h=h)
+        t0 = time.perf_counter()
+        m.run(DURATION, h=h, on_step=c, output_dt=0.1)
+        wall = time.perf_counter() - t0
+        # the Python part of a step: the coupling alone, repeated at the final state
+        t1 = time.perf_counter()
+        for _ in range(200):
+            m._state_version += 1
+            c(m, m.time)
+        py = (time.perf_counter() - t1) / 200
+        if best is None or wall < best:
+            best, per_step = wall, py
+    return best, per_step
+
+
+def speed(repeats):
+    defn = load_turbine("xrotor")
+    tables = streamtube_tables(defn, [12.5], 0.83)
+    print(f"X-Rotor, tabulated loads (deformed frames), 12.5 m/s, 0.83 rad/s imposed, gravity, "
+          f"{DURATION:g} s, channels at 10 Hz, best of {repeats}")
+    print(f"{'blades':8s} {'h [s]':>6s} {'threads':>7s} {'wall [s]':>9s} {'sim s / wall s':>15s} "
+          f"{'Python per step [ms]':>21s}")
+    for model, h, threads in (("cms", 0.04, 1), ("cms", 0.02, 1), ("cms", 0.02, 2),
+                              ("rigid", 0.02, 1), ("beam", 0.02, 2)):
+        wall, py = timed(defn, tables, model, h, threads, repeats if model != "beam" else 1)
+        print(f"{model:8s} {h:6.2f} {threads:7d} {wall:9.1f} {DURATION / wall:15.1f} "
+              f"{1e3 * py:21.2f}")
+
+
+def accuracy():
+    from loads.procedures import TorqueCase, imposed_rotation_torque
+    print("\ncms blades, whole D2.6 procedure, by time step")
+    print(f"{'h [s]':>6s} {'Q [kN m]':>10s} {'vs h=0.01':>10s} {'tip out upper [m]':>18s} "
+          f"{'imposed revs':>13s} {'wall [s]':>9s}")
+    rows = []
+    for h in (0.04, 0.02, 0.01):
+        r = imposed_rotation_torque(TorqueCase(blade="cms", h=h))
+        rows.append((h, r.mean_torque_nm, r.free["tipOutward_upper1"].mean(),
+                     len(r.revolution_means), r.wall_time_s))
+    ref = rows[-1][1]
+    for h, q, tip, revs, wall in rows:
+        print(f"{h:6.2f} {q / 1e3:10.1f} {100 * (q / ref - 1):9.2f}% {tip:18.2f} {revs:13d} "
+              f"{wall:9.1f}")
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--accuracy", action="store_true")
+    ap.add_argument("--repeats", type=int, default=2)
+    a = ap.parse_args()
+    speed(a.repeats)
+    if a.accuracy:
+        accuracy()
