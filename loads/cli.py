@@ -330,7 +330,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="azimuth convention of --table")
     tq.add_argument("--frame", choices=["deformed", "undeformed"], default="deformed",
                     help="frame the tabulated loads act in")
-    tq.add_argument("--h", type=float, default=0.04, help="time step [s]")
+    tq.add_argument("--h", type=float, default=None,
+                    help="time step [s] (default 0.04; 0.02 for beam blades or live loads)")
     tq.add_argument("--max-revolutions", type=int, default=40,
                     help="limit of imposed revolutions while waiting for a periodic response")
     tq.add_argument("--out", help="folder for histories, torque-vs-azimuth CSV and PNG figures")

@@ -49,9 +49,15 @@ class TorqueCase:
     ``tables`` is given) or 'streamtube' (live), ``frame`` where tabulated loads act
     ('deformed' or 'undeformed'). Times in seconds, speeds in rad/s, wind in m/s.
 
-    The default step h = 0.04 s is converged for tabulated loads: with cms blades the mean
-    torque over revolutions 10-30 of the periodic state is 7470 kN m at h = 0.04 s and
-    7457 kN m at 0.02 s (0.17 %; ``benchmarks/xrotor_speed.py --accuracy`` and docs/xrotor.md).
+    ``damping`` sets modal damping ratios per mode family, ``mode_damping`` per mode (the
+    first modes of each blade in frequency order, cms blades).
+
+    Time step ``h`` [s], default: 0.04 for tabulated loads on rigid or cms blades, where it is
+    converged (cms: the mean torque over revolutions 10-30 of the periodic state is 7470 kN m
+    at 0.04 s and 7457 kN m at 0.02 s, 0.17 %; docs/xrotor.md), 0.02 for live streamtube loads
+    (the loads lag the motion by one step, as with BEM) and for beam blades (the Newton
+    iteration of the geometrically exact beam does not converge at 0.04 s when loads change
+    suddenly).
     """
 
     turbine: str = "xrotor"
@@ -64,7 +70,8 @@ class TorqueCase:
     frame: str = "deformed"
     gravity: bool = True
     damping: dict = field(default_factory=lambda: dict(XROTOR_DAMPING))
-    h: float = 0.04
+    mode_damping: tuple = ()
+    h: float | None = None
     ramp_revolutions: float = 1.5
     settle_damping: float = 10.0
     settle_revolutions: int = 6
@@ -78,6 +85,9 @@ class TorqueCase:
     output_dt: float = 0.05
 
     def __post_init__(self):
+        if self.h is None:
+            fine = self.loads == "streamtube" or self.blade == "beam"
+            object.__setattr__(self, "h", 0.02 if fine else 0.04)
         for name in ("wind", "omega", "h", "free_revolutions", "output_dt"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
@@ -174,7 +184,7 @@ def release_offset(torque: np.ndarray, h: float) -> int:
 def _build(case: TorqueCase, h: float | None = None):
     defn = load_turbine(case.turbine, case.variant)
     T = 2 * np.pi / case.omega
-    bopt = BodyOptions(model=case.blade, damping=case.damping)
+    bopt = BodyOptions(model=case.blade, damping=case.damping, mode_damping=case.mode_damping)
     model = VawtModel(defn, VawtOptions(blade=bopt, omega_rad_s=case.omega, imposed=True,
                                         ramp_s=case.ramp_revolutions * T, gravity=case.gravity))
     tables = case.tables

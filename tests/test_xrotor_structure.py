@@ -253,3 +253,20 @@ def test_point_mass_enters_every_blade_model(xrotor, model):
     b = add_blade(mbs, g.blade, BodyOptions(model=model), point_masses=[(70.0, 10000.0)])
     b0 = add_blade(mbs, g.blade, BodyOptions(model=model))
     assert b.mass_kg - b0.mass_kg == pytest.approx(10000.0, rel=1e-9)
+
+
+def test_cms_damping_set_per_mode(xrotor):
+    """mode_damping overrides the family ratios of the first modes: in the body's own
+    (mass-orthonormal) modal coordinates its damping matrix is diag(2 zeta omega)."""
+    from turbines.bodies import add_blade
+    import exudyn as exu
+    mbs = exu.SystemContainer().AddSystem()
+    b = add_blade(mbs, xrotor.group("upper").blade,
+                  BodyOptions(model="cms", mode_damping=(0.02, 0.03, 0.04)))
+    V, w = b.modal_vectors, b.omega_modes
+    np.testing.assert_allclose(V.T @ b.M_r @ V, np.eye(len(w)), atol=1e-9)
+    zeta = np.diag(V.T @ b.D_r @ V) / (2 * w)
+    np.testing.assert_allclose(zeta[:3], [0.02, 0.03, 0.04], rtol=1e-9)
+    np.testing.assert_allclose(zeta[3:], 0.005, rtol=1e-9)      # the family default
+    with pytest.raises(DefinitionError, match=r"mode_damping\[1\]"):
+        BodyOptions(model="cms", mode_damping=(0.01, 1.5))

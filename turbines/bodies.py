@@ -80,6 +80,9 @@ class BodyOptions:
         Give a ``cms`` blade's station positions and velocities the second-order axial
         shortening of its deflection (see :class:`Foreshortening`). Without it the linear
         modal kinematics move the tip of a prebent blade outward as it bends.
+    mode_damping : tuple of float
+        ``cms`` only: damping ratios [-] of the body's first modes in frequency order (its
+        reduced modes, at the reference speed), overriding the family values for those modes.
     """
 
     model: str = "cms"
@@ -90,6 +93,7 @@ class BodyOptions:
     reference_speed_rad_s: float = 0.0
     static_modes: bool = True
     foreshortening: bool = True
+    mode_damping: tuple = ()
 
     def __post_init__(self):
         if self.model not in BODY_MODELS:
@@ -106,6 +110,11 @@ class BodyOptions:
         for k, v in self.damping.items():
             if not (0 <= v < 1):
                 raise DefinitionError("damping ratio must lie in 0..1", None, f"damping.{k}", v)
+        for i, v in enumerate(self.mode_damping):
+            if not (isinstance(v, (int, float)) and 0 <= v < 1):
+                raise DefinitionError("damping ratio must lie in 0..1", None,
+                                      f"mode_damping[{i}]", v)
+        object.__setattr__(self, "mode_damping", tuple(float(v) for v in self.mode_damping))
         merged = dict(DEFAULT_DAMPING)
         merged.update(self.damping)
         object.__setattr__(self, "damping", MappingProxyType(merged))
@@ -381,15 +390,19 @@ class _NodeChain(Body):
         w = np.array([_output(mbs, n, "AngularVelocity") for n in self.nodes])
         return p, R, v, w
 
+    def _positions(self, p, R):
+        """Station positions and their arms from the nearest node, for node states p, R."""
+        i, xi, k = self._idx, self._xi[:, None], self._near
+        arm = (R[k] @ self._offset[:, :, None])[:, :, 0]
+        return (1 - xi) * p[i] + xi * p[i + 1] + arm, arm
+
     def states(self, mbs, kin=None) -> States:
         p, R, v, w = self.node_states(mbs)
         i, xi, k = self._idx, self._xi[:, None], self._near
-        arm = np.einsum("nij,nj->ni", R[k], self._offset)
-        base = (1 - xi) * p[i] + xi * p[i + 1] - p[k]          # axis point relative to node k
-        pos = p[k] + base + arm
+        pos, arm = self._positions(p, R)
         vel = (1 - xi) * v[i] + xi * v[i + 1] + _cross(w[k], arm)
-        return States(position=pos, rotation=np.einsum("nij,njk->nik", R[k], self._frames),
-                      velocity=vel, angular_velocity=w[k])
+        return States(position=pos, rotation=R[k] @ self._frames, velocity=vel,
+                      angular_velocity=w[k])
 
     def node_accelerations(self, mbs):
         """Node accelerations; Lie-group (beam) and ANCF nodes do not output angular
@@ -414,18 +427,20 @@ class _NodeChain(Body):
         return self._node_arc, self._node_mass, p + arm, acc
 
     def apply_loads(self, mbs, force, moment=None):
+        """Each station load goes to its two neighbouring nodes, split linearly in arc, with
+        the moment of the force about each node."""
         force, moment = self._check_loads(force, moment)
-        p, R, _, _ = self.node_states(mbs)
+        p = np.array([_output(mbs, n, "Position") for n in self.nodes])
+        R = np.array([_output(mbs, n, "RotationMatrix").reshape(3, 3) for n in self.nodes])
+        st, _ = self._positions(p, R)
         F = np.zeros((len(self.nodes), 3))
         M = np.zeros_like(F)
-        st = self.states(mbs).position
-        for j, (f, m) in enumerate(zip(force, moment)):
-            for node, wgt in ((self._idx[j], 1 - self._xi[j]), (self._idx[j] + 1, self._xi[j])):
-                F[node] += wgt * f
-                M[node] += wgt * (m + _cross(st[j] - p[node], f))
+        for nodes, wgt in ((self._idx, 1 - self._xi), (self._idx + 1, self._xi)):
+            np.add.at(F, nodes, wgt[:, None] * force)
+            np.add.at(M, nodes, wgt[:, None] * (moment + _cross(st - p[nodes], force)))
         for node, (lf, lt) in enumerate(self._loads):
-            mbs.SetLoadParameter(lf, "loadVector", list(F[node]))
-            mbs.SetLoadParameter(lt, "loadVector", list(M[node]))
+            mbs.SetLoadParameter(lf, "loadVector", F[node].tolist())
+            mbs.SetLoadParameter(lt, "loadVector", M[node].tolist())
 
 
 class BeamBody(_NodeChain):
@@ -657,7 +672,7 @@ class CmsBody(Body):
 
     def __init__(self, mbs, fe: BeamFE, lumps, basis, families, damping, KG_r, origin,
                  rotation, stations, gravity, omega, centre, interface=(), beta=None,
-                 foreshortening=False):
+                 foreshortening=False, mode_damping=()):
         self.model = "cms"
         self.fe = fe
         self.basis = basis
@@ -677,6 +692,8 @@ class CmsBody(Body):
                                                                              families)
         if beta is None:      # modal damping: each reduced mode gets its family's ratio
             zeta = np.array([damping.get(f, damping["other"]) for f in self.families])
+            k = min(len(mode_damping), len(zeta))
+            zeta[:k] = mode_damping[:k]           # per mode, in frequency order
             MV = M_r @ self.modal_vectors
             self.D_r = MV @ np.diag(2 * zeta * self.omega_modes) @ MV.T
         else:                 # stiffness-proportional (towers: calibrated with the top mass)
@@ -1035,7 +1052,8 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
         body = CmsBody(mbs, fe, lumps, basis,
                        _families_reduced(basis, blade_families(fe)), options.damping,
                        options.reference_speed_rad_s**2 * KG_unit, o, R, stations, g, w, c,
-                       foreshortening=options.foreshortening)
+                       foreshortening=options.foreshortening,
+                       mode_damping=options.mode_damping)
         body.KG_unit_r = KG_unit
         return body
     beta = betas if betas is not None else _calibrated_betas(blade, options, fe)

@@ -97,6 +97,9 @@ class SimulationModel:
             return True
         self.mbs.SetPreStepUserFunction(prestep)
         self.status = "completed"
+        # Exudyn's console notes (a memory-allocation hint about Python pre-step functions,
+        # the solver-failure banner) are silenced: failures come back as df.attrs['status']
+        exu.config.printToConsole = False
         try:
             exu.SolveDynamic(self.mbs, self.settings(h, end, start), updateInitialValues=True)
             if on_step is not None:       # loads for the final state, then record it
@@ -106,6 +109,8 @@ class SimulationModel:
             self.status = f"diverged at t = {self.time:.3f} s: {exc}"
         except KeyboardInterrupt:  # pragma: no cover
             self.status = f"interrupted at t = {self.time:.3f} s"
+        finally:
+            exu.config.printToConsole = True
         return self.results()
 
     def _record(self, extra, time=None):
