@@ -257,6 +257,33 @@ def _torque(args) -> int:
     return 0
 
 
+def _run(args) -> int:
+    from .cases import load_cases
+    from .runner import run_case
+    cases = load_cases(args.case)
+    if len(cases) != 1:
+        raise SystemExit(f"flexrotor run: {args.case} holds {len(cases)} cases (a sweep); use "
+                         "flexrotor batch")
+    s = run_case(cases[0], args.out, progress=not args.quiet)
+    print(json.dumps({k: s[k] for k in ("status", "wall_time_s", "simulated_s")}
+                     | {"out": str(args.out)}, indent=2))
+    return 0 if s["status"] == "completed" else 1
+
+
+def _batch(args) -> int:
+    from .batch import run_batch
+    from .cases import load_cases
+    cases = load_cases(args.matrix)
+    table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,
+                      progress=None if args.quiet else
+                      (lambda m: print(m, file=sys.stderr, flush=True)))
+    import pandas as pd
+    with pd.option_context("display.width", 160, "display.max_columns", 12):
+        print(table[[c for c in ("case", "status", "skipped", "wall_time_s") if c in table]]
+              .to_string(index=False))
+    return 0 if (table["status"] == "completed").all() else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flexrotor", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -338,6 +365,21 @@ def build_parser() -> argparse.ArgumentParser:
     tq.add_argument("--json", action="store_true")
     tq.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
     tq.set_defaults(func=_torque)
+
+    run = sub.add_parser("run", help="run one load case file (YAML; loads/cases.py)")
+    run.add_argument("case", help="case file")
+    run.add_argument("--out", required=True, help="output folder (channels.parquet, summary.json)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(func=_run)
+
+    bat = sub.add_parser("batch", help="run a case matrix on a local pool or a Dask cluster")
+    bat.add_argument("matrix", help="case file with a sweep")
+    bat.add_argument("--out", required=True, help="output folder: one sub-folder per case")
+    bat.add_argument("--workers", type=int, help="local processes (default: CPU count)")
+    bat.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. "
+                                         "tcp://host:8786")
+    bat.add_argument("--quiet", action="store_true")
+    bat.set_defaults(func=_batch)
     return parser
 
 

@@ -8,7 +8,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class WindField:
-    """Uniform or power-law sheared wind along +x, optionally with a step in time.
+    """Uniform or power-law sheared wind along +x, optionally with a step in time or a hub-speed
+    time series.
 
     speed : hub-height wind speed [m/s]; shear : power-law exponent [-] (0 = uniform);
     hub_height [m]; step_time [s] and step_speed [m/s]: hub speed jumps to ``step_speed`` at
@@ -20,6 +21,7 @@ class WindField:
     hub_height: float = 120.0
     step_time: float | None = None
     step_speed: float | None = None
+    series: tuple | None = None       # (times [s], hub speeds [m/s]): linear, held at the ends
 
     def __post_init__(self):
         for name in ("speed", "shear", "hub_height"):
@@ -28,6 +30,8 @@ class WindField:
                 raise ValueError(f"wind field {name} must be finite and positive, got {v!r}")
 
     def hub_speed(self, t: float) -> float:
+        if self.series is not None:
+            return float(np.interp(t, self.series[0], self.series[1]))
         if self.step_time is not None and t >= self.step_time:
             return float(self.step_speed)
         return float(self.speed)

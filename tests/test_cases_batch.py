@@ -1,0 +1,146 @@
+"""Load-case files, the runner and batches (local pool and Dask)."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from loads.cases import load_cases
+from turbines.errors import DefinitionError
+
+XR = {"name": "xr", "turbine": "xrotor", "blade_model": "rigid",
+      "wind": {"kind": "uniform", "speed_m_s": 12.5}, "rotor": {"mode": "imposed",
+                                                               "omega_rad_s": 0.83},
+      "duration_s": 2.0, "time_step_s": 0.04, "output_dt_s": 0.2, "aero": {"model": "tabulated"}}
+
+
+def _write(tmp_path, data, name="case.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(data, sort_keys=False))
+    return p
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"duraton_s": 5.0}, "duraton_s"),                          # unknown key
+    ({"duration_s": -1.0}, "duration_s"),                        # negative duration
+    ({"duration_s": "long"}, "duration_s"),                      # wrong type
+    ({"aero": {"model": "tabulated", "table": "nope.csv"}}, "aero.table"),   # missing file
+    ({"aero": {"model": "bem"}}, "aero.model"),                  # BEM on a VAWT
+    ({"wind": {"kind": "gust", "speed_m_s": 3.0}}, "wind.kind"),  # unknown option
+    ({"rotor": {"mode": "imposed", "speed_rpm": 7.9, "omega_rad_s": 0.83}}, "rotor.omega_rad_s"),
+    ({"sweep": {"wind_speed_m_s": 12.0}}, "sweep.wind_speed_m_s"),
+    ({"channels": "some"}, "channels"),
+    ({"gravity": "yes"}, "gravity"),
+])
+def test_malformed_case_fails_before_simulation_naming_the_field(tmp_path, change, field):
+    path = _write(tmp_path, {**XR, **change})
+    with pytest.raises(DefinitionError) as exc:
+        load_cases(path)
+    assert f"'{field}'" in str(exc.value) and str(path) in str(exc.value)
+
+
+def test_sweep_expands_into_named_cases(tmp_path):
+    cases = load_cases(_write(tmp_path, {**XR, "sweep": {"wind_speed_m_s": [10.0, 12.5],
+                                                          "blade_model": ["rigid", "cms"]}}))
+    assert [c.name for c in cases] == ["xr_wind-10.0_blade-rigid", "xr_wind-10.0_blade-cms",
+                                       "xr_wind-12.5_blade-rigid", "xr_wind-12.5_blade-cms"]
+    assert cases[3].wind["speed_m_s"] == 12.5 and cases[3].blade_model == "cms"
+    assert cases[0].rotor["speed_rpm"] == pytest.approx(0.83 * 30 / np.pi)
+
+
+def test_run_writes_parquet_with_units_and_summary(tmp_path):
+    """flexrotor run: channels read back with pandas; names and units as documented
+    (docs/xrotor.md, the model's CHANNEL_UNITS); the summary's statistics match the data."""
+    from loads.cli import main
+    from loads.runner import read_channels
+    from turbines.vawt_assembly import CHANNEL_UNITS
+    path = _write(tmp_path, XR)
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    df = pd.read_parquet(tmp_path / "out" / "channels.parquet")
+    back = read_channels(tmp_path / "out" / "channels.parquet")
+    pd.testing.assert_frame_equal(df, back)
+    assert back.attrs["status"] == "completed"
+    for ch, unit in CHANNEL_UNITS.items():
+        assert back.attrs["units"][ch] == unit
+    assert back.attrs["units"]["tipOutward_upper1"] == "m"
+    assert df["time"].iloc[-1] == pytest.approx(2.0)
+    assert df["rotorSpeed"].iloc[-1] == pytest.approx(0.83)
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["status"] == "completed"
+    st = s["channels"]["rotorTorque"]
+    assert st["mean"] == pytest.approx(df["rotorTorque"].mean())
+    assert st["max"] == pytest.approx(df["rotorTorque"].max()) and st["unit"] == "N m"
+
+
+def test_requested_unknown_channel_is_refused_before_the_run(tmp_path):
+    from loads.cases import load_cases
+    from loads.runner import run_case
+    case = load_cases(_write(tmp_path, {**XR, "channels": ["rotorSpeed", "rotorSped"]}))[0]
+    with pytest.raises(DefinitionError, match="rotorSped"):
+        run_case(case, tmp_path / "out", progress=False)
+    assert not (tmp_path / "out" / "channels.parquet").exists()
+
+
+def _matrix(tmp_path, diverge=True):
+    base = {**XR, "name": "b", "aero": {"model": "none"}, "duration_s": 3.0,
+            "rotor": {"mode": "free", "omega_rad_s": 0.83, "torque_nm": 0.0}}
+    sweep = {"rotor_speed_rpm": [7.926, 8.5]}
+    p = _write(tmp_path, {**base, "sweep": sweep}, "matrix.yaml")
+    cases = load_cases(p)
+    if diverge:   # the second case: driven by an absurd torque, it runs away and diverges
+        from dataclasses import replace
+        cases[1] = replace(cases[1], rotor={**cases[1].rotor, "torque_nm": -5.0e11})
+    return cases
+
+
+def test_batch_survives_a_diverging_case_and_skips_finished_ones(tmp_path):
+    from loads.batch import run_batch
+    cases = _matrix(tmp_path)
+    table = run_batch(cases, tmp_path / "out", workers=2)
+    ok, bad = table.iloc[0], table.iloc[1]
+    assert ok["status"] == "completed"
+    assert bad["status"].startswith("diverged at t = ")
+    part = pd.read_parquet(tmp_path / "out" / cases[1].name / "channels.parquet")
+    assert 0 < len(part) and part["time"].iloc[-1] < 3.0           # kept what it computed
+    for f in ("batch.csv", "batch.parquet"):
+        assert (tmp_path / "out" / f).is_file()
+    again = run_batch(cases, tmp_path / "out", workers=2)
+    assert bool(again.iloc[0]["skipped"]) and not bool(again.iloc[1]["skipped"])
+    back = pd.read_parquet(tmp_path / "out" / "batch.parquet")
+    assert list(back["case"]) == [c.name for c in cases]
+
+
+def test_batch_records_a_case_that_raises(tmp_path):
+    from dataclasses import replace
+    from loads.batch import run_batch
+    cases = _matrix(tmp_path, diverge=False)
+    cases[0] = replace(cases[0], turbine=str(tmp_path / "no-such-turbine"))
+    table = run_batch(cases, tmp_path / "out", workers=1)
+    assert table.iloc[0]["status"].startswith("failed: DefinitionError")
+    assert table.iloc[1]["status"] == "completed"
+    s = json.loads((tmp_path / "out" / cases[0].name / "summary.json").read_text())
+    assert "Traceback" in s["traceback"]
+
+
+@pytest.mark.slow
+def test_batch_on_a_dask_local_cluster_matches_the_local_pool(tmp_path):
+    """Four short cases through a Dask LocalCluster's scheduler address give the same results
+    as the local process pool."""
+    distributed = pytest.importorskip("distributed")
+    from loads.batch import run_batch
+    cases = load_cases(_write(tmp_path, {**XR, "name": "d", "sweep": {
+        "wind_speed_m_s": [10.0, 12.5], "rotor_speed_rpm": [7.5, 7.926]}}, "m.yaml"))
+    assert len(cases) == 4
+    local = run_batch(cases, tmp_path / "local", workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = run_batch(cases, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    assert (remote["status"] == "completed").all()
+    for col in ("rotorTorque_mean", "rotorPower_mean"):
+        np.testing.assert_allclose(remote[col], local[col], rtol=1e-12)
+    for c in cases:
+        a = pd.read_parquet(tmp_path / "local" / c.name / "channels.parquet")
+        b = pd.read_parquet(tmp_path / "dask" / c.name / "channels.parquet")
+        pd.testing.assert_frame_equal(a, b)
