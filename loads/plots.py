@@ -137,3 +137,42 @@ def speed_torque_plot(results: dict, path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
+
+
+def time_series_plot(df, channels, path, title: str = "") -> Path:
+    """Channels against time, one panel per channel, labelled with their units."""
+    channels = [channels] if isinstance(channels, str) else list(channels)
+    units = df.attrs.get("units", {})
+    fig, axs = plt.subplots(len(channels), 1, figsize=(8, 2.2 * len(channels)), sharex=True,
+                            squeeze=False)
+    for ax, c in zip(axs[:, 0], channels):
+        ax.plot(df["time"], df[c], lw=0.8)
+        ax.set_ylabel(f"{c} [{units.get(c, '-')}]", fontsize=8)
+        ax.grid(alpha=0.3)
+    axs[-1, 0].set_xlabel("time [s]")
+    if title:
+        axs[0, 0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def sweep_power_plot(curve, path, power: str = "rotorPower_mean", wind: str = "wind_m_s",
+                     by: str = "blade_model", title: str = "") -> Path:
+    """Power [kW] against wind speed [m/s] from :func:`loads.post.power_curve`, one line per
+    ``by`` value."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    groups = curve.groupby(by) if by in curve.columns else [("", curve)]
+    for label, g in groups:
+        ax.plot(g[wind], g[power] / 1e3, "o-", ms=3, label=str(label))
+    ax.set_xlabel("wind speed [m/s]")
+    ax.set_ylabel("power [kW]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)

@@ -303,17 +303,14 @@ def _mean(df, col):
 
 
 def torque_vs_azimuth(df: pd.DataFrame, bin_deg: float = 5.0) -> pd.DataFrame:
-    """Mean rotor torque [N m] (and blade tip deflections [m]) in azimuth bins of D2.6's
-    azimuth (``rotorAzimuth_d26``) over the records of ``df``."""
+    """Mean rotor torque [N m] (and outward and vertical tip displacements [m]) in azimuth bins
+    of D2.6's azimuth (``rotorAzimuth_d26``) over the records of ``df``."""
     if df.empty:
         return pd.DataFrame(columns=["azimuth_d26_deg", "rotorTorque"])
-    az = np.degrees(df["rotorAzimuth_d26"].to_numpy())
-    edges = np.arange(0.0, 360.0 + bin_deg, bin_deg)
-    idx = np.clip(np.digitize(az, edges) - 1, 0, len(edges) - 2)
+    from .post import azimuth_bins
     cols = ["rotorTorque"] + [c for c in df.columns if c.startswith(("tipOutward_", "tipUp_"))]
-    out = df[cols].groupby(idx).mean()
-    out.insert(0, "azimuth_d26_deg", 0.5 * (edges[out.index] + edges[out.index + 1]))
-    out = out.reset_index(drop=True)
+    out = azimuth_bins(df, cols, azimuth="rotorAzimuth_d26", bin_deg=bin_deg)
+    out = out.rename(columns={"azimuth_deg": "azimuth_d26_deg"}).drop(columns="count")
     out.attrs["units"] = {"azimuth_d26_deg": "deg", "rotorTorque": "N m",
                           **{c: "m" for c in cols[1:]}}
     return out

@@ -144,3 +144,37 @@ def test_batch_on_a_dask_local_cluster_matches_the_local_pool(tmp_path):
         a = pd.read_parquet(tmp_path / "local" / c.name / "channels.parquet")
         b = pd.read_parquet(tmp_path / "dask" / c.name / "channels.parquet")
         pd.testing.assert_frame_equal(a, b)
+
+
+# ---------------------------------------------------------------- post-processing
+def test_azimuth_bins_against_hand_means():
+    from loads.post import azimuth_bins
+    psi = np.linspace(0, 4 * np.pi, 7201)[:-1]          # two revolutions, 0.1 deg apart
+    df = pd.DataFrame({"time": psi, "rotorAzimuth": psi - 2 * np.pi, "q": np.cos(2 * psi)})
+    df.attrs["units"] = {"q": "N m"}
+    b = azimuth_bins(df, "q", bin_deg=10.0)
+    assert len(b) == 36 and b["azimuth_deg"].iloc[0] == 5.0
+    # bin mean of cos(2 psi) over [a, a + w): (sin 2(a+w) - sin 2a) / (2 w), by hand
+    a, w = np.radians(np.arange(0, 360, 10.0)), np.radians(10.0)
+    np.testing.assert_allclose(b["q"], (np.sin(2 * (a + w)) - np.sin(2 * a)) / (2 * w),
+                               atol=2e-3)
+    assert b["count"].sum() == 7200 and (abs(b["count"] - 200) <= 2).all()   # edges: round-off
+    assert b.attrs["units"]["q"] == "N m"
+    with pytest.raises(KeyError, match="nope"):
+        azimuth_bins(df, "nope")
+
+
+def test_power_curve_from_a_batch_table(tmp_path):
+    from loads.plots import sweep_power_plot, time_series_plot
+    from loads.post import power_curve
+    table = pd.DataFrame({"wind_m_s": [12.0, 10.0, 10.0, 12.0, 14.0],
+                          "blade_model": ["rigid", "rigid", "cms", "cms", "cms"],
+                          "status": ["completed"] * 4 + ["diverged at t = 1 s"],
+                          "rotorPower_mean": [2.0, 1.0, 0.9, 1.8, 9.9]})
+    pc = power_curve(table)
+    assert list(pc["wind_m_s"]) == [10.0, 10.0, 12.0, 12.0]        # the diverged case is out
+    assert pc.set_index(["wind_m_s", "blade_model"]).loc[(12.0, "cms"), "rotorPower_mean"] == 1.8
+    png = sweep_power_plot(pc, tmp_path / "pc.png")
+    df = pd.DataFrame({"time": [0.0, 1.0], "a": [1.0, 2.0]})
+    ts = time_series_plot(df, ["a"], tmp_path / "ts.png")
+    assert png.stat().st_size > 1000 and ts.stat().st_size > 1000

@@ -1,0 +1,59 @@
+"""Post-processing of channel DataFrames and batch tables (pure pandas/numpy)."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .runner import statistics   # mean, std, min, max per channel, with units
+
+__all__ = ["azimuth_bins", "power_curve", "rigid_vs_flexible", "statistics"]
+
+
+def azimuth_bins(df: pd.DataFrame, channels, azimuth: str = "rotorAzimuth",
+                 bin_deg: float = 5.0) -> pd.DataFrame:
+    """Mean of ``channels`` in azimuth bins of width ``bin_deg`` [deg] (column ``azimuth``
+    in rad, any range; wrapped to 0..360 deg). Returns ``azimuth_deg`` (bin centres), the
+    bin means and ``count``; empty bins are left out."""
+    if not 0 < bin_deg <= 360:
+        raise ValueError(f"bin_deg must lie in (0, 360] (got {bin_deg})")
+    channels = [channels] if isinstance(channels, str) else list(channels)
+    missing = [c for c in [azimuth] + channels if c not in df.columns]
+    if missing:
+        raise KeyError(f"no channel {missing[0]!r}; channels: {list(df.columns)[:8]}...")
+    az = np.mod(np.degrees(df[azimuth].to_numpy(float)), 360.0)
+    edges = np.arange(0.0, 360.0 + 1e-9, bin_deg)
+    if edges[-1] < 360.0:
+        edges = np.append(edges, 360.0)
+    idx = np.clip(np.digitize(az, edges) - 1, 0, len(edges) - 2)
+    g = df[channels].groupby(idx)
+    out = g.mean()
+    out.insert(0, "azimuth_deg", 0.5 * (edges[out.index] + edges[out.index + 1]))
+    out["count"] = g.size()
+    out = out.reset_index(drop=True)
+    units = df.attrs.get("units", {})
+    out.attrs["units"] = {"azimuth_deg": "deg", "count": "-",
+                          **{c: units.get(c, "") for c in channels}}
+    return out
+
+
+def power_curve(table: pd.DataFrame, power: str = "rotorPower_mean",
+                wind: str = "wind_m_s", by: str | None = "blade_model") -> pd.DataFrame:
+    """Power curve from a batch table of a wind sweep: mean of ``power`` per wind speed (and
+    per ``by``, e.g. blade model), completed cases only."""
+    t = table[table["status"] == "completed"]
+    if power not in t.columns:
+        raise KeyError(f"no column {power!r} in the batch table; columns: {list(t.columns)}")
+    keys = [wind] + ([by] if by and by in t.columns else [])
+    out = t.groupby(keys, dropna=False)[power].mean().reset_index().sort_values(keys)
+    out.attrs["units"] = {wind: "m/s", power: "W"}
+    return out.reset_index(drop=True)
+
+
+def rigid_vs_flexible(summaries: list[dict]) -> pd.DataFrame:
+    """Comparison table from procedure summaries (:meth:`TorqueResult.summary`): torque,
+    power, mean speed, ripple and the power change against the first (rigid) entry."""
+    df = pd.DataFrame([{k: s[k] for k in ("blade_model", "variant", "mean_torque_Nm",
+                                          "power_W", "mean_speed_rad_s", "speed_ripple_rad_s",
+                                          "revolutions", "converged")} for s in summaries])
+    df["power_change_pct"] = 100 * (df["power_W"] / df["power_W"].iloc[0] - 1)
+    return df
