@@ -167,7 +167,7 @@ def statistics(df: pd.DataFrame) -> dict:
     units = df.attrs.get("units", {})
     out = {}
     for c in df.columns:
-        if c == "time" or not np.issubdtype(df[c].dtype, np.number):
+        if c == "time" or not pd.api.types.is_numeric_dtype(df[c]):
             continue
         v = df[c].to_numpy(float)
         out[c] = {"mean": float(np.nanmean(v)), "std": float(np.nanstd(v)),

@@ -178,3 +178,27 @@ def test_power_curve_from_a_batch_table(tmp_path):
     df = pd.DataFrame({"time": [0.0, 1.0], "a": [1.0, 2.0]})
     ts = time_series_plot(df, ["a"], tmp_path / "ts.png")
     assert png.stat().st_size > 1000 and ts.stat().st_size > 1000
+
+
+def test_documented_example_case_files_load():
+    folder = Path(__file__).resolve().parents[1] / "docs" / "examples" / "cases"
+    files = sorted(folder.glob("*.yaml"))
+    assert len(files) >= 3
+    for f in files:
+        assert load_cases(f)
+    assert len(load_cases(folder / "xrotor_sweep.yaml")) == 8
+
+
+@pytest.mark.slow
+def test_case_file_runs_the_rigid_vs_flexible_procedure(tmp_path):
+    """The documented X-Rotor case (procedure rigid-vs-flexible) through flexrotor run: the
+    summary holds both blade models' procedure results, the channels both phases."""
+    from loads.cli import main
+    src = Path(__file__).resolve().parents[1] / "docs" / "examples" / "cases" / "xrotor_torque.yaml"
+    assert main(["run", str(src), "--out", str(tmp_path), "--quiet"]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    res = {r["blade_model"]: r for r in s["procedure"]["results"]}
+    assert set(res) == {"rigid", "cms"} and all(r["converged"] for r in res.values())
+    assert res["cms"]["power_W"] < res["rigid"]["power_W"]
+    df = pd.read_parquet(tmp_path / "channels.parquet")
+    assert set(df["phase"]) == {"imposed", "free"} and set(df["blade_model"]) == {"rigid", "cms"}
