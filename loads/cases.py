@@ -8,7 +8,8 @@ blade_model: cms                   # rigid | cms | beam
 tower_model: cms                   # HAWT only: rigid | cms | beam
 wind: {kind: uniform, speed_m_s: 12.5}      # uniform | shear (exponent) | step (time_s, to_m_s)
                                             # | file (CSV with time_s, speed_m_s)
-rotor: {mode: imposed, speed_rpm: 7.926, ramp_s: 0.0}  # imposed | free (torque_nm) | parked
+rotor: {mode: imposed, speed_rpm: 7.926, ramp_s: 0.0}  # imposed | parked | free: torque law
+                                   # Q = torque_nm + torque_k_nm_s2 * omega^2 [N m]
 pitch_deg: 0.0                     # HAWT: fixed, or the path of a CSV with time_s, pitch_deg
 duration_s: 60.0
 time_step_s: 0.02
@@ -159,7 +160,8 @@ def case_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = 
     out["wind"] = w
     # rotor
     r = dict(data.get("rotor", {"mode": "imposed"}))
-    _keys(r, {"mode", "speed_rpm", "omega_rad_s", "ramp_s", "torque_nm"}, "rotor", source)
+    _keys(r, {"mode", "speed_rpm", "omega_rad_s", "ramp_s", "torque_nm", "torque_k_nm_s2"},
+          "rotor", source)
     r["mode"] = _choice(r.get("mode", "imposed"), ROTOR_MODES, "rotor.mode", source)
     if "speed_rpm" in r and "omega_rad_s" in r:
         raise _err("give speed_rpm or omega_rad_s, not both", source, "rotor.omega_rad_s",
@@ -171,6 +173,8 @@ def case_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = 
         r["speed_rpm"] = _num(r["speed_rpm"], "rotor.speed_rpm", source, nonneg=True)
     r["ramp_s"] = _num(r.get("ramp_s", 0.0), "rotor.ramp_s", source, nonneg=True)
     r["torque_nm"] = _num(r.get("torque_nm", 0.0), "rotor.torque_nm", source)
+    r["torque_k_nm_s2"] = _num(r.get("torque_k_nm_s2", 0.0), "rotor.torque_k_nm_s2", source,
+                               nonneg=True)
     out["rotor"] = r
     # pitch
     p = data.get("pitch_deg", 0.0)

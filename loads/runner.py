@@ -42,6 +42,12 @@ def _wind_speed_of(case: LoadCase):
     return lambda x: w["speed_m_s"]
 
 
+def _torque_law(r):
+    """Generator / resistant torque [N m]: constant, or torque_nm + k omega^2."""
+    q0, k = r["torque_nm"], r.get("torque_k_nm_s2", 0.0)
+    return q0 if k == 0 else (lambda w: q0 + k * w * w)
+
+
 def _progress_bar(label):
     state = {"next": 0.0}
 
@@ -73,7 +79,7 @@ def build_hawt(case: LoadCase, defn):
         tower=None if case.tower_model == "rigid" else BodyOptions(model=case.tower_model),
         gravity=case.gravity, pitch_deg=pitch,
         rotor=RotorMode(case.rotor["mode"], speed, ramp_s=r["ramp_s"],
-                        generator_torque=r["torque_nm"])))
+                        generator_torque=_torque_law(r))))
     if case.aero["model"] == "none":
         return model, None, None
     w = case.wind
@@ -95,7 +101,8 @@ def build_vawt(case: LoadCase, defn):
     model = VawtModel(defn, VawtOptions(
         blade=BodyOptions(model=case.blade_model), omega_rad_s=0.0 if mode == "parked" else omega,
         imposed=mode != "free", ramp_s=r["ramp_s"] if mode == "imposed" else 0.0,
-        resistant_torque_nm=r["torque_nm"], gravity=case.gravity))
+        resistant_torque_nm=r["torque_nm"], resistant_torque_k=r.get("torque_k_nm_s2", 0.0),
+        gravity=case.gravity))
     a = case.aero
     if a["model"] == "none":
         return model, None, None

@@ -202,3 +202,42 @@ def test_case_file_runs_the_rigid_vs_flexible_procedure(tmp_path):
     assert res["cms"]["power_W"] < res["rigid"]["power_W"]
     df = pd.read_parquet(tmp_path / "channels.parquet")
     assert set(df["phase"]) == {"imposed", "free"} and set(df["blade_model"]) == {"rigid", "cms"}
+
+
+def test_free_rotor_with_a_quadratic_torque_law(tmp_path):
+    """rotor: free with Q = k omega^2 and no loads: J dw/dt = -k w^2, so
+    w(t) = w0 / (1 + k w0 t / J) (J: the rotor's polar inertia from the mass table)."""
+    from loads.runner import read_channels, run_case
+    from turbines import load_turbine
+    from turbines.vawt_assembly import rotor_mass_properties
+    J = rotor_mass_properties(load_turbine("xrotor")).loc["rotor", "Izz_kgm2"]
+    k = 3.0e8
+    case = load_cases(_write(tmp_path, {**XR, "aero": {"model": "none"}, "gravity": False,
+                                        "duration_s": 3.0, "time_step_s": 0.005,
+                                        "output_dt_s": 0.1,
+                                        "rotor": {"mode": "free", "omega_rad_s": 0.83,
+                                                  "torque_k_nm_s2": k}}))[0]
+    run_case(case, tmp_path / "out", progress=False)
+    df = read_channels(tmp_path / "out" / "channels.parquet")
+    t = df["time"].to_numpy()
+    np.testing.assert_allclose(df["rotorSpeed"], 0.83 / (1 + k * 0.83 * t / J), rtol=5e-3)
+    np.testing.assert_allclose(df["rotorTorque"], k * df["rotorSpeed"] ** 2, rtol=2e-2)
+
+
+def test_hawt_run_channel_units_as_documented(tmp_path):
+    """An IWT run through the case runner: the Parquet units are the assembly's documented
+    units (docs/assembly.md) and the aerodynamic channels' (docs/aero-hawt.md)."""
+    from loads.runner import read_channels, run_case
+    from turbines.assembly import CHANNEL_UNITS
+    case = load_cases(_write(tmp_path, {
+        "name": "iwt", "turbine": "iwt-7.5-164", "blade_model": "rigid", "tower_model": "rigid",
+        "wind": {"kind": "step", "speed_m_s": 10.0, "time_s": 0.5, "to_m_s": 12.0},
+        "rotor": {"mode": "imposed", "speed_rpm": 10.0}, "duration_s": 1.0,
+        "aero": {"model": "bem", "inflow": "quasi-steady"}}))[0]
+    run_case(case, tmp_path / "out", progress=False)
+    df = read_channels(tmp_path / "out" / "channels.parquet")
+    for ch, unit in CHANNEL_UNITS.items():
+        assert df.attrs["units"][ch] == unit
+    assert df.attrs["units"]["aeroPower"] == "W" and df.attrs["units"]["rotorThrust"] == "N"
+    assert df.attrs["units"]["bladeRootBending_My_1"] == "N m"
+    assert df["hubWindSpeed"].iloc[0] == 10.0 and df["hubWindSpeed"].iloc[-1] == 12.0

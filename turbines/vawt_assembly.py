@@ -36,6 +36,8 @@ class VawtOptions:
     ``imposed`` : start with the speed imposed by a constraint (False: free rotor with
         ``resistant_torque_nm``).
     ``ramp_s`` : smooth speed ramp from rest over this time [s] (imposed only); 0 starts at speed.
+    ``resistant_torque_k`` : free rotor: the resistant torque is
+        ``resistant_torque_nm + resistant_torque_k * omega^2`` [N m] (k in N m s^2).
     ``azimuth_deg`` : initial rotor azimuth psi [deg].
     ``load_points`` : per group name, the number of equal strips (load points at their centres
         on the pitch axis, 25 % chord); default the definition's (72 upper, 67 lower).
@@ -46,6 +48,7 @@ class VawtOptions:
     imposed: bool = True
     ramp_s: float = 0.0
     resistant_torque_nm: float = 0.0
+    resistant_torque_k: float = 0.0
     azimuth_deg: float = 0.0
     gravity: bool = True
     load_points: dict | None = None
@@ -270,6 +273,9 @@ class VawtModel(SimulationModel):
 
     def _before_step(self, t, h):
         o = self.options
+        if not self._imposed and o.resistant_torque_k:
+            w = self.rotor_speed()
+            self.set_resistant_torque(o.resistant_torque_nm + o.resistant_torque_k * w * w)
         if self._imposed and o.imposed and o.ramp_s > 0 and t <= o.ramp_s + h:
             x = min(t / o.ramp_s, 1.0)
             self.mbs.SetObjectParameter(self._drive, "offset", o.omega_rad_s *
