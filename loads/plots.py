@@ -10,6 +10,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def _save(fig, path) -> Path:
+    """Lay out, write as PNG and close a figure."""
+    return _save(fig, path)
+
+
 def campbell_tracks(df):
     """Group Campbell rows into continuous tracks for plotting: tower modes by frequency order
     (fore-aft and side-side are nearly degenerate and swap labels), blade modes by family and
@@ -59,11 +64,7 @@ def campbell_plot(df, path, harmonics=(1, 3, 6), title: str = "", f_max: float =
     ax.set_title(title or "Campbell diagram")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2, loc="upper left")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def power_curve_plot(points, path, title: str = "") -> Path:
@@ -80,11 +81,7 @@ def power_curve_plot(points, path, title: str = "") -> Path:
     for ax in axs[1]:
         ax.set_xlabel("hub-height wind speed [m/s]")
     fig.suptitle(title or "steady operating curve")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def torque_azimuth_plot(curves: dict, path, title: str = "") -> Path:
@@ -105,10 +102,7 @@ def torque_azimuth_plot(curves: dict, path, title: str = "") -> Path:
     ax.legend()
     if title:
         ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path)
 
 
 def speed_torque_plot(results: dict, path, title: str = "") -> Path:
@@ -133,10 +127,7 @@ def speed_torque_plot(results: dict, path, title: str = "") -> Path:
     a1.legend()
     if title:
         a1.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path)
 
 
 def time_series_plot(df, channels, path, title: str = "") -> Path:
@@ -152,10 +143,7 @@ def time_series_plot(df, channels, path, title: str = "") -> Path:
     axs[-1, 0].set_xlabel("time [s]")
     if title:
         axs[0, 0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path)
 
 
 def sweep_power_plot(curve, path, power: str = "rotorPower_mean", wind: str = "wind_m_s",
@@ -172,7 +160,4 @@ def sweep_power_plot(curve, path, power: str = "rotorPower_mean", wind: str = "w
     ax.legend()
     if title:
         ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path)
