@@ -12,7 +12,11 @@ import numpy as np  # noqa: E402
 
 def _save(fig, path) -> Path:
     """Lay out, write as PNG and close a figure."""
-    return _save(fig, path)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
 
 
 def campbell_tracks(df):
