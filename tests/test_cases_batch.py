@@ -229,11 +229,12 @@ def test_hawt_run_channel_units_as_documented(tmp_path):
     units (docs/assembly.md) and the aerodynamic channels' (docs/aero-hawt.md)."""
     from loads.runner import read_channels, run_case
     from turbines.assembly import CHANNEL_UNITS
+    (tmp_path / "pitch.csv").write_text("time_s,pitch_deg\n0.0,0.0\n1.0,2.0\n")
     case = load_cases(_write(tmp_path, {
         "name": "iwt", "turbine": "iwt-7.5-164", "blade_model": "rigid", "tower_model": "rigid",
         "wind": {"kind": "step", "speed_m_s": 10.0, "time_s": 0.5, "to_m_s": 12.0},
         "rotor": {"mode": "imposed", "speed_rpm": 10.0}, "duration_s": 1.0,
-        "aero": {"model": "bem", "inflow": "quasi-steady"}}))[0]
+        "pitch_deg": "pitch.csv", "aero": {"model": "bem", "inflow": "quasi-steady"}}))[0]
     run_case(case, tmp_path / "out", progress=False)
     df = read_channels(tmp_path / "out" / "channels.parquet")
     for ch, unit in CHANNEL_UNITS.items():
@@ -241,3 +242,4 @@ def test_hawt_run_channel_units_as_documented(tmp_path):
     assert df.attrs["units"]["aeroPower"] == "W" and df.attrs["units"]["rotorThrust"] == "N"
     assert df.attrs["units"]["bladeRootBending_My_1"] == "N m"
     assert df["hubWindSpeed"].iloc[0] == 10.0 and df["hubWindSpeed"].iloc[-1] == 12.0
+    np.testing.assert_allclose(np.degrees(df["pitch_1"]), 2.0 * df["time"], atol=1e-9)
