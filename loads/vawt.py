@@ -120,9 +120,14 @@ class StreamtubeCoupling:
     def __call__(self, model: VawtModel, t: float) -> None:
         wind = float(self.wind(t))
         omega = abs(model.rotor_speed())
+        # the induction follows the speed in steps of 1 % of the operating speed (a ramp from
+        # rest would otherwise re-solve the streamtubes at every step); the relative flow at
+        # each marker always uses the actual speed
+        ref = max(model.options.omega_rad_s, 1e-6)
+        omega_ind = max(round(omega / (0.01 * ref)) * 0.01 * ref, 0.01 * ref)
         forces, moments = [], []
         for info, st in zip(model.info, model.blade_states()):
-            f, m = self.loads[info.group].loads(wind, omega, st.position, st.rotation,
+            f, m = self.loads[info.group].loads(wind, omega_ind, st.position, st.rotation,
                                                 st.velocity, info.length, info.chord)
             forces.append(f)
             moments.append(m)
