@@ -69,6 +69,12 @@ def load_turbine(turbine: str | os.PathLike, variant: str | None = None) -> Turb
     if version != FORMAT_VERSION:
         raise DefinitionError(f"unsupported format version (this flexrotor reads "
                               f"{FORMAT_VERSION})", source, "format_version", version)
+    data, variants = _with_variant(raw, variant, source, top=True)
+    return _build(data, path.parent, source, variants)
+
+
+def _with_variant(raw: Mapping, variant: str | None, source: str, top: bool):
+    """(the mapping with the named variant's overrides merged in, sorted variant names)."""
     variants = raw.get("variants") or {}
     if not isinstance(variants, Mapping):
         raise DefinitionError("expected a mapping of variant name to overrides", source,
@@ -82,27 +88,16 @@ def load_turbine(turbine: str | os.PathLike, variant: str | None = None) -> Turb
         if not isinstance(override, Mapping):
             raise DefinitionError("expected a mapping", source, f"variants.{variant}", override)
         override = {k: v for k, v in override.items() if k != "description"}
-        data = _merge(data, override, f"variants.{variant}", source)
+        data = _merge(data, override, f"variants.{variant}", source, top=top)
         data["variant"] = variant
-    return _build(data, path.parent, source, tuple(sorted(variants)))
+    return data, tuple(sorted(variants))
 
 
 def _load_vawt(raw: Mapping, path: Path, variant: str | None):
     from .vawt_definition import build_vawt
     source = str(path)
-    variants = raw.get("variants") or {}
-    data = {k: v for k, v in raw.items() if k != "variants"}
-    if variant is not None:
-        if variant not in variants:
-            raise DefinitionError(f"unknown variant; available: {sorted(variants) or 'none'}",
-                                  source, "variant", variant)
-        override = variants[variant]
-        if not isinstance(override, Mapping):
-            raise DefinitionError("expected a mapping", source, f"variants.{variant}", override)
-        override = {k: v for k, v in override.items() if k != "description"}
-        data = _merge(data, override, f"variants.{variant}", source, top=False)
-        data["variant"] = variant
-    return build_vawt(data, path.parent, source, tuple(sorted(variants)))
+    data, variants = _with_variant(raw, variant, source, top=False)   # keys checked when built
+    return build_vawt(data, path.parent, source, variants)
 
 
 def _merge(base: dict, override: Mapping, where: str, source: str, top: bool = True) -> dict:
