@@ -270,3 +270,65 @@ def test_cms_damping_set_per_mode(xrotor):
     np.testing.assert_allclose(zeta[3:], 0.005, rtol=1e-9)      # the family default
     with pytest.raises(DefinitionError, match=r"mode_damping\[1\]"):
         BodyOptions(model="cms", mode_damping=(0.01, 1.5))
+
+
+def _settled_tip(model, blade, arcs, force):
+    """Clamped blade with constant station forces (global = root frame), heavy damping, run to
+    rest; returns (tip displacement, tip twist about z_b [rad])."""
+    import exudyn as exu
+    from turbines.bodies import add_blade, blade_stations
+    from turbines.simulation import SimulationModel
+    st = blade_stations(blade, np.append(arcs, blade.arc_length_m), chord_fraction=0.25)
+    mbs = exu.SystemContainer().AddSystem()
+    b = add_blade(mbs, blade, BodyOptions(model=model, damping={
+        k: 0.3 for k in ("flap", "edge", "torsion", "axial", "other")}), stations=st)
+    b.clamp(mbs)
+    mbs.Assemble()
+
+    class Run(SimulationModel):
+        def __init__(self):
+            self.mbs, self.threads = mbs, 1
+            self._init_records()
+
+        def channels(self, time=None):
+            return {"time": self.time}
+
+        def channel_units(self, columns):
+            return {}
+    F = np.vstack([force, np.zeros((1, 3))])
+    Run().run(20.0, h=0.02, on_step=lambda m, t: b.apply_loads(mbs, F, np.zeros_like(F)),
+              output_dt=5.0)
+    s = b.states(mbs)
+    rel = s.rotation[-1] @ st.frame[-1].T
+    theta = 0.5 * np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+    return s.position[-1] - st.point[-1], float(theta @ s.rotation[-1][:, 2])
+
+
+def test_cms_blade_twist_under_quarter_chord_load_matches_the_torsion_integral(xrotor):
+    """A uniform 1 kN/m force normal to the chord at the quarter chord twists the clamped upper
+    blade (stiff variant) about its elastic axis: by first principles the tip twist is
+    int_0^L M_t(s) / GJ(s) ds with M_t(s) = int_s^L f (x_qc - x_ec) ds' (shear centre at the
+    elastic centre here). The cms body matches within 5 % (measured +2.8 %; the geometrically
+    exact `beam` body gives +18 %, see docs/xrotor.md)."""
+    blade = load_turbine("xrotor", "stiff").group("upper").blade
+    L = blade.arc_length_m
+    arcs = L * (np.arange(72) + 0.5) / 72
+    f = 1000.0
+    force = np.zeros((72, 3))
+    force[:, 1] = -f * L / 72                    # along -y_b = n, perpendicular to the chord
+    disp, twist = _settled_tip("cms", blade, arcs, force)
+    S, geo = blade.structure, blade.geometry
+    s = np.linspace(0, L, 4001)
+    lever = 0.25 * np.interp(s, geo["z_m"], geo["chord_m"]) - np.interp(s, S["r_m"], S["x_e_m"])
+    m_z = -f * lever                                  # about +z_b: (lever, 0, 0) x (0, -f, 0)
+    Mt = np.array([np.trapezoid(m_z[i:], s[i:]) for i in range(len(s))])
+    ref = np.trapezoid(Mt / np.interp(s, S["r_m"], S["gj_nm2"]), s)
+    assert twist == pytest.approx(ref, rel=0.05)
+    # and the flap deflection against the cantilever's Timoshenko integrals: bending
+    # int int M / EI with M(s) = f (L - s)^2 / 2, plus shear int V / GA with V = f (L - s)
+    EI = np.interp(s, S["r_m"], S["ei_flap_nm2"])
+    kappa = f * (L - s) ** 2 / 2 / EI
+    slope = np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(s))])
+    w = np.trapezoid(slope, s) + np.trapezoid(f * (L - s) / np.interp(s, S["r_m"],
+                                                                      S["ga_flap_n"]), s)
+    assert -disp[1] == pytest.approx(w, rel=0.02)
