@@ -71,6 +71,7 @@ class TorqueCase:
     gravity: bool = True
     damping: dict = field(default_factory=lambda: dict(XROTOR_DAMPING))
     mode_damping: tuple = ()
+    static_order: int = 1
     h: float | None = None
     ramp_revolutions: float = 1.5
     settle_damping: float = 10.0
@@ -184,7 +185,8 @@ def release_offset(torque: np.ndarray, h: float) -> int:
 def _build(case: TorqueCase, h: float | None = None):
     defn = load_turbine(case.turbine, case.variant)
     T = 2 * np.pi / case.omega
-    bopt = BodyOptions(model=case.blade, damping=case.damping, mode_damping=case.mode_damping)
+    bopt = BodyOptions(model=case.blade, damping=case.damping, mode_damping=case.mode_damping,
+                       static_order=case.static_order)
     model = VawtModel(defn, VawtOptions(blade=bopt, omega_rad_s=case.omega, imposed=True,
                                         ramp_s=case.ramp_revolutions * T, gravity=case.gravity))
     tables = case.tables

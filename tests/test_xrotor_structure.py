@@ -272,15 +272,16 @@ def test_cms_damping_set_per_mode(xrotor):
         BodyOptions(model="cms", mode_damping=(0.01, 1.5))
 
 
-def _settled_tip(model, blade, arcs, force):
-    """Clamped blade with constant station forces (global = root frame), heavy damping, run to
-    rest; returns (tip displacement, tip twist about z_b [rad])."""
+def _settled_tip(model, blade, arcs, force, static_order=1, chord_fraction=0.25):
+    """Clamped blade with constant forces at stations ``arcs`` (quarter chord, or the elastic
+    axis with ``chord_fraction=None``; global = root frame), heavy damping, run to rest; returns
+    (tip displacement, tip twist about z_b [rad])."""
     import exudyn as exu
     from turbines.bodies import add_blade, blade_stations
     from turbines.simulation import SimulationModel
-    st = blade_stations(blade, np.append(arcs, blade.arc_length_m), chord_fraction=0.25)
+    st = blade_stations(blade, np.append(arcs, blade.arc_length_m), chord_fraction=chord_fraction)
     mbs = exu.SystemContainer().AddSystem()
-    b = add_blade(mbs, blade, BodyOptions(model=model, damping={
+    b = add_blade(mbs, blade, BodyOptions(model=model, static_order=static_order, damping={
         k: 0.3 for k in ("flap", "edge", "torsion", "axial", "other")}), stations=st)
     b.clamp(mbs)
     mbs.Assemble()
@@ -332,3 +333,26 @@ def test_cms_blade_twist_under_quarter_chord_load_matches_the_torsion_integral(x
     w = np.trapezoid(slope, s) + np.trapezoid(f * (L - s) / np.interp(s, S["r_m"],
                                                                       S["ga_flap_n"]), s)
     assert -disp[1] == pytest.approx(w, rel=0.02)
+
+
+def test_cms_higher_order_static_shapes_for_a_concentrated_force(xrotor):
+    """A 100 kN force normal to the chord at mid-span: at the quarter chord it twists the tip by
+    the torsion integral of its lever arm; on the elastic axis it must not twist it at all. With
+    uniform-load static shapes only, the cms basis gets both wrong (measured -47 %, and a
+    spurious 0.14 deg); with static shapes up to (s/L)^2 (static_order=3) the twist is within
+    5 % and the spurious twist below 2 % of the reference."""
+    blade = load_turbine("xrotor", "stiff").group("upper").blade
+    L = blade.arc_length_m
+    S, geo = blade.structure, blade.geometry
+    s = np.linspace(0, L / 2, 2001)
+    lever = 0.25 * np.interp(L / 2, geo["z_m"], geo["chord_m"]) - np.interp(L / 2, S["r_m"],
+                                                                            S["x_e_m"])
+    ref = np.trapezoid(-1e5 * lever / np.interp(s, S["r_m"], S["gj_nm2"]), s)
+    force = np.array([[0.0, -1e5, 0.0]])
+    _, tw_qc = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=3)
+    assert tw_qc == pytest.approx(ref, rel=0.05)
+    _, tw_axis = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=3,
+                              chord_fraction=None)
+    assert abs(tw_axis) < 0.02 * abs(ref)
+    _, tw_uniform = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=1)
+    assert abs(tw_uniform / ref - 1) > 0.3           # why the option exists

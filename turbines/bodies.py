@@ -76,6 +76,9 @@ class BodyOptions:
     static_modes : bool
         Add static correction shapes for uniform flap, edge and torsion loading to a ``cms``
         blade's basis (distributed aerodynamic loads then deflect it like the full FE).
+    static_order : int
+        With ``static_modes``: also shapes for loads varying as (s/L)^k, k < static_order
+        (3 shapes per order); 1 = uniform only.
     foreshortening : bool
         Give a ``cms`` blade's station positions and velocities the second-order axial
         shortening of its deflection (see :class:`Foreshortening`). Without it the linear
@@ -92,6 +95,7 @@ class BodyOptions:
     damping: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_DAMPING))
     reference_speed_rad_s: float = 0.0
     static_modes: bool = True
+    static_order: int = 1
     foreshortening: bool = True
     mode_damping: tuple = ()
 
@@ -656,14 +660,18 @@ def craig_bampton(fe: BeamFE, n_modes: int, interface: tuple[int, ...] = (),
     return T, n_modes
 
 
-def uniform_load_patterns(fe: BeamFE) -> np.ndarray:
-    """Nodal loads of uniform flap (y_b), edge (x_b) force and torsion moment per length."""
-    B = np.zeros((fe.n_dof, 3))
+def uniform_load_patterns(fe: BeamFE, order: int = 1) -> np.ndarray:
+    """Nodal loads of flap (y_b), edge (x_b) force and torsion moment per length, uniform and,
+    for ``order`` > 1, also varying as (s / L)^k, k < order, along the blade (3 order columns)."""
+    B = np.zeros((fe.n_dof, 3 * order))
     seg = np.gradient(fe.arc)
-    for i in range(fe.n_nodes):
-        B[6 * i + 1, 0] = seg[i]
-        B[6 * i + 0, 1] = seg[i]
-        B[6 * i + 3:6 * i + 6, 2] = seg[i] * fe.frame[i][:, 2]
+    x = fe.arc / fe.arc[-1]
+    for k in range(order):
+        w = seg * x**k
+        for i in range(fe.n_nodes):
+            B[6 * i + 1, 3 * k] = w[i]
+            B[6 * i + 0, 3 * k + 1] = w[i]
+            B[6 * i + 3:6 * i + 6, 3 * k + 2] = w[i] * fe.frame[i][:, 2]
     return B
 
 
@@ -1041,7 +1049,7 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
         return RigidBody(mbs, fe, lumps, o, R, stations, g, w, c)
     if model == "cms":
         basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["blade"],
-                                 static_loads=uniform_load_patterns(fe)
+                                 static_loads=uniform_load_patterns(fe, options.static_order)
                                  if options.static_modes else None)
         axis, point = rotation_axis_body, rotation_point_body
         if axis is None:
