@@ -305,19 +305,20 @@ def _settled_tip(model, blade, arcs, force, static_order=1, chord_fraction=0.25)
     return s.position[-1] - st.point[-1], float(theta @ s.rotation[-1][:, 2])
 
 
-def test_cms_blade_twist_under_quarter_chord_load_matches_the_torsion_integral(xrotor):
+@pytest.mark.parametrize("model", ["cms", "beam"])
+def test_blade_twist_under_quarter_chord_load_matches_the_torsion_integral(xrotor, model):
     """A uniform 1 kN/m force normal to the chord at the quarter chord twists the clamped upper
     blade (stiff variant) about its elastic axis: by first principles the tip twist is
     int_0^L M_t(s) / GJ(s) ds with M_t(s) = int_s^L f (x_qc - x_ec) ds' (shear centre at the
-    elastic centre here). The cms body matches within 5 % (measured +2.8 %; the geometrically
-    exact `beam` body gives +18 %, see docs/xrotor.md)."""
+    elastic centre here). Both bodies match within 5 % (cms +2.8 %; the geometrically exact
+    beam gave +18 % until its node frames were aligned with the elastic-axis polyline)."""
     blade = load_turbine("xrotor", "stiff").group("upper").blade
     L = blade.arc_length_m
     arcs = L * (np.arange(72) + 0.5) / 72
     f = 1000.0
     force = np.zeros((72, 3))
     force[:, 1] = -f * L / 72                    # along -y_b = n, perpendicular to the chord
-    disp, twist = _settled_tip("cms", blade, arcs, force)
+    disp, twist = _settled_tip(model, blade, arcs, force)
     S, geo = blade.structure, blade.geometry
     s = np.linspace(0, L, 4001)
     lever = 0.25 * np.interp(s, geo["z_m"], geo["chord_m"]) - np.interp(s, S["r_m"], S["x_e_m"])
@@ -356,3 +357,22 @@ def test_cms_higher_order_static_shapes_for_a_concentrated_force(xrotor):
     assert abs(tw_axis) < 0.02 * abs(ref)
     _, tw_uniform = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=1)
     assert abs(tw_uniform / ref - 1) > 0.3           # why the option exists
+
+
+def test_beam_twist_from_a_concentrated_force(xrotor):
+    """The geometrically exact beam under the same mid-span point force: the twist of the
+    quarter-chord force within 2 % of the torsion integral, none (< 1 %) for the force on the
+    elastic axis (it was -0.00087 rad, 13 % of the reference, with node frames along z_b
+    instead of the elastic-axis tangent)."""
+    blade = load_turbine("xrotor", "stiff").group("upper").blade
+    L = blade.arc_length_m
+    S, geo = blade.structure, blade.geometry
+    s = np.linspace(0, L / 2, 2001)
+    lever = 0.25 * np.interp(L / 2, geo["z_m"], geo["chord_m"]) - np.interp(L / 2, S["r_m"],
+                                                                            S["x_e_m"])
+    ref = np.trapezoid(-1e5 * lever / np.interp(s, S["r_m"], S["gj_nm2"]), s)
+    force = np.array([[0.0, -1e5, 0.0]])
+    _, tw_qc = _settled_tip("beam", blade, np.array([L / 2]), force)
+    _, tw_axis = _settled_tip("beam", blade, np.array([L / 2]), force, chord_fraction=None)
+    assert tw_qc == pytest.approx(ref, rel=0.02)
+    assert abs(tw_axis) < 0.01 * abs(ref)

@@ -142,6 +142,25 @@ _cross = cross_rows
 _skew = _skew_n = frames.skew
 
 
+def _along_axis(r_ec: np.ndarray, position: np.ndarray) -> np.ndarray:
+    """Principal frames turned (minimally) so that their z axis is the tangent of the polyline
+    through the node positions: Exudyn's beam reads a node frame's misalignment with the
+    element axis as an initial shear, which couples bending into twist."""
+    t = np.gradient(position, axis=0)
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    out = []
+    for R, tn in zip(r_ec, t):
+        z = R[:, 2]
+        v = np.cross(z, tn)
+        s, c = np.linalg.norm(v), float(z @ tn)
+        if s < 1e-14:
+            out.append(R)
+            continue
+        K = frames.skew(v / s)
+        out.append((np.eye(3) + s * K + (1 - c) * (K @ K)) @ R)
+    return np.array(out)
+
+
 def _beam_node_frame(r_ec: np.ndarray) -> np.ndarray:
     """Exudyn beams run along local x: node frame columns (tangent, x_ec, y_ec)."""
     return np.column_stack([r_ec[:, 2], r_ec[:, 0], r_ec[:, 1]])
@@ -1072,7 +1091,8 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     glob = Stations(arc=stations.arc, point=o + stations.point @ R.T,
                     frame=np.einsum("ij,njk->nik", R, stations.frame))
     if model == "beam":
-        node_R = np.array([R @ _beam_node_frame(r) for r in nodes.r_ec])
+        node_R = np.array([R @ _beam_node_frame(r) for r in _along_axis(nodes.r_ec,
+                                                                           nodes.position)])
         body = BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
                         point_masses=point_masses)
     else:
