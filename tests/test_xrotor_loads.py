@@ -248,7 +248,7 @@ def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load():
     floating-frame cms blade (with centrifugal geometric stiffness) agree on the mean
     outward tip displacement within 2 % for the `stiff` variant (tips move 1.5-5 m). With the
     baseline blades (upper tip 14 m out and 10 m down) the linear model departs from the
-    geometrically exact one as the deflection grows (measured +2.3 % upper, +5.4 % lower);
+    geometrically exact one as the deflection grows (measured +1.0 % upper, +3.9 % lower);
     it must stay within 8 % and the difference must grow with the deflection."""
     from turbines.vawt_assembly import VawtModel, VawtOptions
     out = {}
