@@ -12,8 +12,6 @@ Run: python benchmarks/xrotor_speed.py [--accuracy] [--repeats N]. Prints tables
 import argparse
 import time
 
-import numpy as np
-
 from aero.tables import streamtube_tables
 from loads.vawt import TabulatedLoads
 from turbines import load_turbine

@@ -6,7 +6,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from turbines import frames, load_turbine
@@ -336,12 +335,9 @@ def test_blade_twist_under_quarter_chord_load_matches_the_torsion_integral(xroto
     assert -disp[1] == pytest.approx(w, rel=0.02)
 
 
-def test_cms_higher_order_static_shapes_for_a_concentrated_force(xrotor):
-    """A 100 kN force normal to the chord at mid-span: at the quarter chord it twists the tip by
-    the torsion integral of its lever arm; on the elastic axis it must not twist it at all. With
-    uniform-load static shapes only, the cms basis gets both wrong (measured -47 %, and a
-    spurious 0.14 deg); with static shapes up to (s/L)^2 (static_order=3) the twist is within
-    5 % and the spurious twist below 2 % of the reference."""
+def _midspan_force_case():
+    """Stiff upper blade, 100 kN normal to the chord at mid-span; reference tip twist of the
+    quarter-chord force: int_0^{L/2} f (x_qc - x_ec) / GJ ds (nothing twists outboard)."""
     blade = load_turbine("xrotor", "stiff").group("upper").blade
     L = blade.arc_length_m
     S, geo = blade.structure, blade.geometry
@@ -349,7 +345,16 @@ def test_cms_higher_order_static_shapes_for_a_concentrated_force(xrotor):
     lever = 0.25 * np.interp(L / 2, geo["z_m"], geo["chord_m"]) - np.interp(L / 2, S["r_m"],
                                                                             S["x_e_m"])
     ref = np.trapezoid(-1e5 * lever / np.interp(s, S["r_m"], S["gj_nm2"]), s)
-    force = np.array([[0.0, -1e5, 0.0]])
+    return blade, L, ref, np.array([[0.0, -1e5, 0.0]])
+
+
+def test_cms_higher_order_static_shapes_for_a_concentrated_force(xrotor):
+    """A 100 kN force normal to the chord at mid-span: at the quarter chord it twists the tip by
+    the torsion integral of its lever arm; on the elastic axis it must not twist it at all. With
+    uniform-load static shapes only, the cms basis gets both wrong (measured -47 %, and a
+    spurious 0.14 deg); with static shapes up to (s/L)^2 (static_order=3) the twist is within
+    5 % and the spurious twist below 2 % of the reference."""
+    blade, L, ref, force = _midspan_force_case()
     _, tw_qc = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=3)
     assert tw_qc == pytest.approx(ref, rel=0.05)
     _, tw_axis = _settled_tip("cms", blade, np.array([L / 2]), force, static_order=3,
@@ -364,14 +369,7 @@ def test_beam_twist_from_a_concentrated_force(xrotor):
     quarter-chord force within 2 % of the torsion integral, none (< 1 %) for the force on the
     elastic axis (it was -0.00087 rad, 13 % of the reference, with node frames along z_b
     instead of the elastic-axis tangent)."""
-    blade = load_turbine("xrotor", "stiff").group("upper").blade
-    L = blade.arc_length_m
-    S, geo = blade.structure, blade.geometry
-    s = np.linspace(0, L / 2, 2001)
-    lever = 0.25 * np.interp(L / 2, geo["z_m"], geo["chord_m"]) - np.interp(L / 2, S["r_m"],
-                                                                            S["x_e_m"])
-    ref = np.trapezoid(-1e5 * lever / np.interp(s, S["r_m"], S["gj_nm2"]), s)
-    force = np.array([[0.0, -1e5, 0.0]])
+    blade, L, ref, force = _midspan_force_case()
     _, tw_qc = _settled_tip("beam", blade, np.array([L / 2]), force)
     _, tw_axis = _settled_tip("beam", blade, np.array([L / 2]), force, chord_fraction=None)
     assert tw_qc == pytest.approx(ref, rel=0.02)

@@ -67,8 +67,7 @@ def calibrate(spec):
     k = spec["structural_share"]
     f_n = 0.5
     for _ in range(30):
-        # chordwise mass centre behind the pitch axis [m] and Y^2 per unit mass at each station
-        y_m = ((k * xi_s + (1 - k) * f_n) - PITCH_AXIS) * c
+        # elastic centre behind the pitch axis [m] and Y^2 per unit mass at each station
         y_e = (xi_e - PITCH_AXIS) * c
         sec2 = (k * (r_n**2 + 2 * y_e * ((xi_s - xi_e) * c) + y_e**2)
                 + (1 - k) * ((f_n - PITCH_AXIS) * c) ** 2)      # int Y^2 dm / m
