@@ -6,7 +6,7 @@ import pandas as pd
 
 from .runner import statistics   # mean, std, min, max per channel, with units
 
-__all__ = ["azimuth_bins", "power_curve", "rigid_vs_flexible", "statistics"]
+__all__ = ["azimuth_bins", "power_curve", "statistics"]
 
 
 def azimuth_bins(df: pd.DataFrame, channels, azimuth: str = "rotorAzimuth",
@@ -47,13 +47,3 @@ def power_curve(table: pd.DataFrame, power: str = "rotorPower_mean",
     out = t.groupby(keys, dropna=False)[power].mean().reset_index().sort_values(keys)
     out.attrs["units"] = {wind: "m/s", power: "W"}
     return out.reset_index(drop=True)
-
-
-def rigid_vs_flexible(summaries: list[dict]) -> pd.DataFrame:
-    """Comparison table from procedure summaries (:meth:`TorqueResult.summary`): torque,
-    power, mean speed, ripple and the power change against the first (rigid) entry."""
-    df = pd.DataFrame([{k: s[k] for k in ("blade_model", "variant", "mean_torque_Nm",
-                                          "power_W", "mean_speed_rad_s", "speed_ripple_rad_s",
-                                          "revolutions", "converged")} for s in summaries])
-    df["power_change_pct"] = 100 * (df["power_W"] / df["power_W"].iloc[0] - 1)
-    return df

@@ -355,15 +355,6 @@ class VawtModel(SimulationModel):
             out.append(GroupStates(idx, p, fr, vel, np.broadcast_to([0.0, 0.0, w], p.shape)))
         return out
 
-    def reference_states(self) -> list[States]:
-        """Per blade, :meth:`reference_group_states`."""
-        out = [None] * len(self.blades)
-        for g in self.reference_group_states():
-            for j, k in enumerate(g.indices):
-                out[k] = States(position=g.position[j], rotation=g.rotation[j],
-                                velocity=g.velocity[j], angular_velocity=g.angular_velocity[j])
-        return out
-
     def apply_group_loads(self, forces, moments) -> None:
         """Set the loads at the load points per group: ``forces``, ``moments`` lists (one per
         group, in definition order) of arrays (blades, load points, 3) [N, N m], global."""
