@@ -12,7 +12,7 @@ Geometry: real section frames (cone, tilt, prebend, twist and pitch) at each azi
 power-law shear and the shaft tilt make the inflow vary with azimuth, each sector is solved and
 the rotor loads averaged over them.
 
-Frames: built in the shaft frame S of :mod:`turbines.frames` (x along the tilted shaft,
+Frames: built in the shaft frame S of :mod:`turbines.definition.frames` (x along the tilted shaft,
 downwind). Section axes: e_s spanwise (z_c2), e_t in the direction of motion, e_n = e_s x e_t
 (downwind). Units SI, angles in radians.
 """
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turbines import frames
+from turbines.definition import frames
 
 from .polars import StationPolars
 
@@ -56,7 +56,7 @@ class RotorGeometry:
     def from_turbine(cls, defn, n_stations: int = 30, arcs=None) -> "RotorGeometry":
         """Stations at the centres of ``n_stations`` equal strips of the blade arc (or at
         ``arcs``), from a :class:`turbines.TurbineDefinition`."""
-        from turbines.blade_geometry import sections_at_z, z_of_arc
+        from turbines.definition.blade_geometry import sections_at_z, z_of_arc
         from .polars import PolarTable
         blade, lay = defn.blade, defn.layout
         L = blade.arc_length_m

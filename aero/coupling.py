@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turbines.frames import cross_rows as _cross
+from turbines.definition.frames import cross_rows as _cross
 
 from .bem import (BEMOptions, RotorGeometry, axial_induction, pitt_peters_factor, prandtl,
                   skew_geometry, turning)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turbines.vawt_definition import straight_circular_straight
+from turbines.definition.vawt import straight_circular_straight
 
 from .polars import PolarTable, ReynoldsPolars
 

@@ -2,7 +2,7 @@
 (cms), against the independent Timoshenko reference of the tests (400 elements).
 
 Run: python benchmarks/convergence.py   (about a minute on 2 cores). Prints a table; the
-defaults in turbines.bodies (beam 32 elements, cms 10 modes + static shapes) come from it.
+defaults in turbines.structure.bodies (beam 32 elements, cms 10 modes + static shapes) come from it.
 """
 import sys
 import time
@@ -14,8 +14,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference_beam import ReferenceBeam, blade_axis  # noqa: E402
 
 from turbines import load_turbine  # noqa: E402
-from turbines.bodies import BodyOptions  # noqa: E402
-from turbines.modal import blade_modes  # noqa: E402
+from turbines.structure.bodies import BodyOptions  # noqa: E402
+from turbines.structure.modal import blade_modes  # noqa: E402
 
 
 def row(name, f, ref, seconds):

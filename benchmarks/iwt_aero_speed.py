@@ -15,7 +15,7 @@ import sys
 import time
 
 from loads.hawt import SteadyWindCase, build_steady_wind
-from turbines.bodies import BodyOptions
+from turbines.structure.bodies import BodyOptions
 
 CASES = [("cms (8 modes + 3 static)", "cms", 0.04, 0.1),
          ("cms (8 modes + 3 static)", "cms", 0.04, 0.05),

@@ -15,8 +15,8 @@ import time
 from aero.tables import streamtube_tables
 from loads.vawt import TabulatedLoads
 from turbines import load_turbine
-from turbines.bodies import BodyOptions
-from turbines.vawt_assembly import VawtModel, VawtOptions
+from turbines.structure.bodies import BodyOptions
+from turbines.structure.vawt import VawtModel, VawtOptions
 
 DURATION = 60.0
 

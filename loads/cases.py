@@ -129,7 +129,7 @@ def case_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = 
     _keys(data, _TOP - {"sweep"}, "", source)
     if "turbine" not in data:
         raise _err("missing required key", source, "turbine")
-    from turbines.store import resolve
+    from turbines.definition.store import resolve
     turbine = data["turbine"]
     if not isinstance(turbine, str):
         raise _err("expected a turbine name or path", source, "turbine", turbine)

@@ -23,7 +23,7 @@ def _info(args) -> int:
     summary = defn.summary()
     masses = None
     if getattr(defn, "has_structure", False):
-        from turbines.vawt_assembly import rotor_mass_properties
+        from turbines.structure.vawt import rotor_mass_properties
         masses = rotor_mass_properties(defn)
     if args.json:
         if masses is not None:
@@ -46,8 +46,8 @@ def _info(args) -> int:
 
 
 def _modal(args) -> int:
-    from turbines.bodies import BodyOptions
-    from turbines.modal import blade_modes, tower_modes
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.modal import blade_modes, tower_modes
     defn = load_turbine(args.turbine, args.variant)
     if args.component == "blade":
         opts = BodyOptions(model=args.blade_model, n_elements=args.elements, n_modes=args.modes)
@@ -56,7 +56,7 @@ def _modal(args) -> int:
         opts = BodyOptions(model=args.tower_model, n_elements=args.elements, n_modes=args.modes)
         modes = tower_modes(defn, opts, n_modes=args.n)
     else:
-        from turbines.modal import turbine_modes
+        from turbines.structure.modal import turbine_modes
         modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n)
     result = {"turbine": defn.name, "variant": defn.variant, "component": args.component,
               "model": args.tower_model if args.component == "tower" else args.blade_model,
@@ -72,8 +72,8 @@ def _modal(args) -> int:
 
 
 def _turbine_options(args):
-    from turbines.assembly import TurbineOptions
-    from turbines.bodies import BodyOptions
+    from turbines.structure.hawt import TurbineOptions
+    from turbines.structure.bodies import BodyOptions
     return TurbineOptions(blade=BodyOptions(model=args.blade_model),
                           tower=BodyOptions(model=args.tower_model))
 
@@ -81,7 +81,7 @@ def _turbine_options(args):
 def _campbell(args) -> int:
     import numpy as np
     from pathlib import Path
-    from turbines.modal import campbell
+    from turbines.structure.modal import campbell
     from .plots import campbell_plot
     from .results import write_frame
     defn = load_turbine(args.turbine, args.variant)

@@ -10,8 +10,8 @@ import pandas as pd
 from aero.bem import BEMOptions, RotorGeometry
 from aero.coupling import UnsteadyBEM
 from turbines import load_turbine
-from turbines.assembly import RotorMode, TurbineModel, TurbineOptions
-from turbines.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.bodies import BodyOptions
 
 from .wind import WindField
 

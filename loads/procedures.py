@@ -32,8 +32,8 @@ import pandas as pd
 
 from aero.tables import LoadTables, streamtube_tables
 from turbines import load_turbine
-from turbines.bodies import BodyOptions
-from turbines.vawt_assembly import VawtModel, VawtOptions, rotor_mass_properties
+from turbines.structure.bodies import BodyOptions
+from turbines.structure.vawt import VawtModel, VawtOptions, rotor_mass_properties
 
 from .vawt import make_coupling
 

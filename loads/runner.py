@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from turbines import load_turbine
-from turbines.bodies import BodyOptions
+from turbines.structure.bodies import BodyOptions
 
 from .cases import LoadCase
 from .results import atomic_write_bytes
@@ -65,7 +65,7 @@ def _progress_bar(label):
 def build_hawt(case: LoadCase, defn):
     from aero.bem import BEMOptions, RotorGeometry
     from aero.coupling import UnsteadyBEM
-    from turbines.assembly import RotorMode, TurbineModel, TurbineOptions
+    from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
     from .hawt import AeroCoupling
     from .wind import WindField
     r = case.rotor
@@ -95,7 +95,7 @@ def build_hawt(case: LoadCase, defn):
 
 
 def build_vawt(case: LoadCase, defn):
-    from turbines.vawt_assembly import VawtModel, VawtOptions
+    from turbines.structure.vawt import VawtModel, VawtOptions
     from .vawt import make_coupling
     r = case.rotor
     omega = r.get("speed_rpm", defn.rotor_speed_rpm) * np.pi / 30

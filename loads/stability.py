@@ -23,7 +23,7 @@ def blade_aeroelastic_modes(model, coupling, blade: int = 0, n_modes: int = 8,
 
     Parameters
     ----------
-    model : turbines.assembly.TurbineModel
+    model : turbines.structure.hawt.TurbineModel
         Run to the operating point (``cms`` blades).
     coupling : loads.hawt.AeroCoupling
         Its coupling (aerodynamic model and wind); its state is not changed.

@@ -20,7 +20,7 @@ import numpy as np
 
 from aero.tables import LoadTables
 from aero.vawt import StreamtubeLoads, rotors_from_definition
-from turbines.vawt_assembly import VawtModel
+from turbines.structure.vawt import VawtModel
 
 FRAMES = ("deformed", "undeformed")
 

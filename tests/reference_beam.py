@@ -1,9 +1,9 @@
 """Independent reference beam model for the tests, written from first principles.
 
-Deliberately different from ``turbines.beamfe``: two-node *Timoshenko* elements (linear
+Deliberately different from ``turbines.structure.beamfe``: two-node *Timoshenko* elements (linear
 interpolation of displacements and rotations, one-point shear integration), hundreds of them,
 with its own geometry code (pitch axis, prebend, twist, structural twist and centre offsets are
-re-derived here from the report's definitions, not taken from ``turbines.blade_geometry``).
+re-derived here from the report's definitions, not taken from ``turbines.definition.blade_geometry``).
 
 Kinematics (small displacement u and rotation theta of each section, body frame):
 axial strain t.u', shear strains e_i.(u_sc' - theta x t) of the shear-centre line

@@ -43,8 +43,8 @@ def iwt_operating_curve() -> dict:
 def iwt_modes() -> dict:
     """Clamped blade (cms, at rest and at 10 rpm) and tower (cms with RNA) frequencies [Hz]."""
     from turbines import load_turbine
-    from turbines.bodies import BodyOptions
-    from turbines.modal import blade_modes, tower_modes
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.modal import blade_modes, tower_modes
     defn = load_turbine("iwt-7.5-164")
     out = {}
     for rpm in (0.0, 10.0):

@@ -10,10 +10,10 @@ import pytest
 
 from conftest import REPO
 from reference_beam import blade_axis
-from turbines import frames
-from turbines.assembly import RotorMode, TurbineModel, TurbineOptions
-from turbines.bodies import BodyOptions
-from turbines.modal import turbine_modes
+from turbines.definition import frames
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.bodies import BodyOptions
+from turbines.structure.modal import turbine_modes
 
 G = 9.81
 RIGID = BodyOptions(model="rigid")

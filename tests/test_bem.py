@@ -11,7 +11,7 @@ from aero.bem import (PARKED_SPEED_RATIO, BEMOptions, Elements, RotorGeometry, b
 from aero.operating import operating_curve
 from aero.polars import GRID_DEG, PolarTable, StationPolars, read_aerodyn, read_polar_csv, viterna
 from conftest import REPO
-from turbines import frames
+from turbines.definition import frames
 
 IDEAL = BEMOptions(tip_loss=False, hub_loss=False, drag_in_induction=False, n_azimuth=1)
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from reference_beam import ReferenceBeam, blade_axis, labelled
-from turbines import frames
-from turbines.beamfe import BeamFE, SectionTable, blade_fe, tower_fe
-from turbines.bodies import blade_families, number_labels
+from turbines.definition import frames
+from turbines.structure.beamfe import BeamFE, SectionTable, blade_fe, tower_fe
+from turbines.structure.reduction import blade_families, number_labels
 
 
 
@@ -176,7 +176,7 @@ def _static_tip_load(fe, P):
 def test_foreshortening_of_tip_loaded_cantilever_analytic():
     """Inextensible Euler-Bernoulli cantilever under a tip load: the tip moves inward by
     (1/2) int w'^2 ds = 0.6 delta^2 / L (delta the tip deflection)."""
-    from turbines.bodies import Foreshortening
+    from turbines.structure.bodies import Foreshortening
     L = 2.0
     fe = straight(40, L, uniform_table(L, ei_x=3.0, ei_y=3.0))
     u = _static_tip_load(fe, 0.5)
@@ -194,7 +194,7 @@ def test_foreshortening_of_tip_loaded_cantilever_analytic():
 def test_foreshortening_keeps_element_lengths_of_a_prebent_blade(iwt):
     """On the real (prebent, twisted) blade FE, arbitrary deflections: with the correction the
     element chords change length only by the linear axial strain, to third order."""
-    from turbines.bodies import Foreshortening
+    from turbines.structure.bodies import Foreshortening
     fe = blade_fe(iwt.blade, n_elements=30)
     fs = Foreshortening(fe, np.eye(fe.n_dof), fe.arc)
     rng = np.random.default_rng(3)
@@ -217,7 +217,7 @@ def test_foreshortening_keeps_element_lengths_of_a_prebent_blade(iwt):
 
 
 def test_foreshortening_velocity_is_the_time_derivative():
-    from turbines.bodies import Foreshortening
+    from turbines.structure.bodies import Foreshortening
     fe = straight(10, 1.0)
     fs = Foreshortening(fe, np.eye(fe.n_dof), np.array([0.3, 1.0]))
     rng = np.random.default_rng(0)

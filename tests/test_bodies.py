@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from reference_beam import ReferenceBeam, blade_axis
-from turbines import frames
-from turbines.beamfe import blade_fe
-from turbines.bodies import BodyOptions, add_blade, blade_stations
-from turbines.modal import (blade_modes, blade_rigid_properties, free_decay, rna_rigid_body,
-                            tower_modes)
+from turbines.definition import frames
+from turbines.structure.beamfe import blade_fe
+from turbines.structure.bodies import BodyOptions, add_blade, blade_stations
+from turbines.structure.mass import blade_rigid_properties, rna_rigid_body
+from turbines.structure.modal import (blade_modes, free_decay, tower_modes)
 
 
 def reference(blade, n=8, omega=0.0, layout=None):
@@ -113,7 +113,7 @@ def test_rigid_blade_mass_properties(iwt):
     # CG along the pitch axis: first mass moment over mass (arc ~ z for the slightly bent blade)
     assert cg[2] == pytest.approx(iwt.blade.first_mass_moment_kgm / m, rel=0.01)
     # flap inertia about the root ~ integral m r^2 (second moment of the mass line)
-    from turbines.definition import linear_moment
+    from turbines.definition.turbine import linear_moment
     s = iwt.blade.structure
     second = linear_moment(s["r_m"].to_numpy(), s["mass_kg_m"].to_numpy(), 2)
     J_root = J[0, 0] + m * (cg[1] ** 2 + cg[2] ** 2)
@@ -153,7 +153,7 @@ def _static(model, iwt, axis, q=100.0, n=20):
     F = np.zeros((n + 1, 3))
     F[:n, axis] = q * L / n
     if model == "beam":
-        from turbines.modal import _settings
+        from turbines.structure.eigen import solver_settings as _settings
         mbs.SetPreStepUserFunction(lambda m, t: body.apply_loads(m, F * min(t / 3.0, 1.0)) or True)
         exu.SolveDynamic(mbs, _settings(0.02, 12.0))
     else:

@@ -59,7 +59,7 @@ def test_run_writes_parquet_with_units_and_summary(tmp_path):
     (docs/xrotor.md, the model's CHANNEL_UNITS); the summary's statistics match the data."""
     from loads.cli import main
     from loads.runner import read_channels
-    from turbines.vawt_assembly import CHANNEL_UNITS
+    from turbines.structure.vawt import CHANNEL_UNITS
     path = _write(tmp_path, XR)
     assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     df = pd.read_parquet(tmp_path / "out" / "channels.parquet")
@@ -213,7 +213,7 @@ def test_free_rotor_with_a_quadratic_torque_law(tmp_path):
     w(t) = w0 / (1 + k w0 t / J) (J: the rotor's polar inertia from the mass table)."""
     from loads.runner import read_channels, run_case
     from turbines import load_turbine
-    from turbines.vawt_assembly import rotor_mass_properties
+    from turbines.structure.vawt import rotor_mass_properties
     J = rotor_mass_properties(load_turbine("xrotor")).loc["rotor", "Izz_kgm2"]
     k = 3.0e8
     case = load_cases(_write(tmp_path, {**XR, "aero": {"model": "none"}, "gravity": False,
@@ -232,7 +232,7 @@ def test_hawt_run_channel_units_as_documented(tmp_path):
     """An IWT run through the case runner: the Parquet units are the assembly's documented
     units (docs/assembly.md) and the aerodynamic channels' (docs/aero-hawt.md)."""
     from loads.runner import read_channels, run_case
-    from turbines.assembly import CHANNEL_UNITS
+    from turbines.structure.hawt import CHANNEL_UNITS
     (tmp_path / "pitch.csv").write_text("time_s,pitch_deg\n0.0,0.0\n1.0,2.0\n")
     case = load_cases(_write(tmp_path, {
         "name": "iwt", "turbine": "iwt-7.5-164", "blade_model": "rigid", "tower_model": "rigid",

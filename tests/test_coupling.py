@@ -9,8 +9,8 @@ from aero.coupling import UnsteadyBEM
 from loads.hawt import AeroCoupling, SteadyWindCase, build_steady_wind, run_steady_wind
 from loads.stability import blade_aeroelastic_modes
 from loads.wind import WindField
-from turbines.assembly import RotorMode, TurbineModel, TurbineOptions
-from turbines.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.bodies import BodyOptions
 
 POINTS = [(8.0, 8.55, 0.96), (11.0, 10.0, 0.96), (15.0, 10.0, 10.37)]   # operating curve
 

@@ -6,7 +6,7 @@ from aero.bem import RotorGeometry
 from aero.coupling import UnsteadyBEM
 from aero.polars import StallTables
 from loads.hawt import SteadyWindCase, run_steady_wind
-from turbines.bodies import BodyOptions
+from turbines.structure.bodies import BodyOptions
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from turbines import frames as fr
+from turbines.definition import frames as fr
 
 
 def test_rotations_are_proper():

@@ -54,7 +54,7 @@ def test_layout_and_rna_positions(iwt):
     assert (lay.shaft_tilt_deg, lay.cone_deg, lay.hub_radius_m) == (5.0, 2.0, 2.0)
     # Table 3-3: hub at x_t = -6.2 cos(tilt), generator at z_t = 4 - 6.2 sin(tilt)
     assert lay.overhang_m == pytest.approx(6.2 * math.cos(math.radians(5)), abs=0.005)
-    from turbines.frames import shaft_in_tower_top
+    from turbines.definition.frames import shaft_in_tower_top
     r, hub = shaft_in_tower_top(math.radians(lay.shaft_tilt_deg), lay.overhang_m,
                                 lay.shaft_height_m)
     gen = hub + r @ iwt.rigid_bodies["generator_rotor"].cg_m

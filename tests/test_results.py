@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from loads.results import read_frame, write_frame
-from turbines.assembly import RotorMode, TurbineModel, TurbineOptions
-from turbines.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.bodies import BodyOptions
 
 
 def test_diverging_run_keeps_what_it_computed(iwt):

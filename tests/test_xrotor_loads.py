@@ -11,7 +11,7 @@ import pytest
 from aero.tables import GroupLoadTable, LoadTables, read_load_tables, streamtube_tables
 from aero.vawt import dms, rotors_from_definition
 from turbines import load_turbine
-from turbines.bodies import BodyOptions
+from turbines.structure.bodies import BodyOptions
 from turbines.errors import DefinitionError
 
 W, OMEGA = 12.5, 0.83
@@ -134,7 +134,7 @@ def test_tabulated_loads_directions_and_frames(xrotor, tables):
     azimuth, identical in the deformed and undeformed frames; the model's aero torque is the
     sum of r x F about the axis."""
     from loads.vawt import TabulatedLoads
-    from turbines.vawt_assembly import VawtModel, VawtOptions
+    from turbines.structure.vawt import VawtModel, VawtOptions
     m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), azimuth_deg=30.0,
                                       gravity=False))
     c = TabulatedLoads(m, tables, W, frame="deformed")
@@ -162,7 +162,7 @@ def test_tabulated_loads_directions_and_frames(xrotor, tables):
 
 def test_load_table_must_match_the_load_points(xrotor, tables):
     from loads.vawt import TabulatedLoads
-    from turbines.vawt_assembly import VawtModel, VawtOptions
+    from turbines.structure.vawt import VawtModel, VawtOptions
     m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"),
                                       load_points={"upper": 30}))
     with pytest.raises(ValueError, match="load points"):
@@ -223,7 +223,7 @@ def test_torque_case_rejects_bad_input():
     with pytest.raises(ValueError, match="loads"):
         TorqueCase(loads="bem")
     with pytest.raises(DefinitionError, match="ancf"):
-        from turbines.vawt_assembly import VawtOptions
+        from turbines.structure.vawt import VawtOptions
         VawtOptions(blade=BodyOptions(model="ancf"))
 
 
@@ -279,7 +279,7 @@ def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load():
     baseline blades (upper tip 14 m out and 10 m down) the linear model departs from the
     geometrically exact one as the deflection grows (measured +1.0 % upper, +3.9 % lower);
     it must stay within 8 % and the difference must grow with the deflection."""
-    from turbines.vawt_assembly import VawtModel, VawtOptions
+    from turbines.structure.vawt import VawtModel, VawtOptions
     out = {}
     for variant in ("stiff", None):
         defn = load_turbine("xrotor", variant)

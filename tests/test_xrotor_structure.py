@@ -8,10 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from turbines import frames, load_turbine
-from turbines.bodies import BodyOptions
+from turbines import load_turbine
+from turbines.definition import frames
+from turbines.structure.bodies import BodyOptions
 from turbines.errors import DefinitionError
-from turbines.thin_walled import D26_MATERIALS, Wall, section_properties
+from turbines.definition.thin_walled import D26_MATERIALS, Wall, section_properties
 
 ROOT = Path(__file__).resolve().parents[1]
 #: D2.6 Table 2 (root frame at 25 % chord) and Table 1
@@ -111,7 +112,7 @@ def _table2_from_csv(group):
 def test_blade_mass_properties_match_d26_table2(xrotor, name):
     """Each blade reproduces D2.6 Table 2 within 2 % (mass, CG along and behind the pitch
     axis, Ixx; Iyy too), both integrated here from the CSV and as the Exudyn bodies carry it."""
-    from turbines.vawt_assembly import rotor_mass_properties
+    from turbines.structure.vawt import rotor_mass_properties
     ref = TABLE2[name]
     mine = _table2_from_csv(xrotor.group(name))
     model = rotor_mass_properties(xrotor).loc[f"{name}1"]
@@ -124,7 +125,7 @@ def test_blade_mass_properties_match_d26_table2(xrotor, name):
 
 
 def test_rotor_mass_properties_and_central_body(xrotor):
-    from turbines.vawt_assembly import rotor_mass_properties
+    from turbines.structure.vawt import rotor_mass_properties
     df = rotor_mass_properties(xrotor)
     cb = df.loc["central body"]
     assert cb["mass_kg"] == TABLE1["mass"]
@@ -221,7 +222,7 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
     torque is -J dw/dt; at constant speed it vanishes; released with a constant resistant
     torque Q the rotor decelerates at Q / J. J is the polar inertia of the mass-property
     table (which the test above checks by hand)."""
-    from turbines.vawt_assembly import VawtModel, VawtOptions, rotor_mass_properties
+    from turbines.structure.vawt import VawtModel, VawtOptions, rotor_mass_properties
     J = rotor_mass_properties(xrotor).loc["rotor", "Izz_kgm2"]
     m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), gravity=False,
                                       ramp_s=4.0))
@@ -245,7 +246,7 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
 def test_point_mass_enters_every_blade_model(xrotor, model):
     """The secondary-rotor mass on the lower blades is in the Exudyn bodies: the mass each
     body reports includes it."""
-    from turbines.bodies import add_blade
+    from turbines.structure.bodies import add_blade
     import exudyn as exu
     g = xrotor.group("lower")
     mbs = exu.SystemContainer().AddSystem()
@@ -257,7 +258,7 @@ def test_point_mass_enters_every_blade_model(xrotor, model):
 def test_cms_damping_set_per_mode(xrotor):
     """mode_damping overrides the family ratios of the first modes: in the body's own
     (mass-orthonormal) modal coordinates its damping matrix is diag(2 zeta omega)."""
-    from turbines.bodies import add_blade
+    from turbines.structure.bodies import add_blade
     import exudyn as exu
     mbs = exu.SystemContainer().AddSystem()
     b = add_blade(mbs, xrotor.group("upper").blade,
@@ -276,8 +277,8 @@ def _settled_tip(model, blade, arcs, force, static_order=1, chord_fraction=0.25)
     axis with ``chord_fraction=None``; global = root frame), heavy damping, run to rest; returns
     (tip displacement, tip twist about z_b [rad])."""
     import exudyn as exu
-    from turbines.bodies import add_blade, blade_stations
-    from turbines.simulation import SimulationModel
+    from turbines.structure.bodies import add_blade, blade_stations
+    from turbines.structure.simulation import SimulationModel
     st = blade_stations(blade, np.append(arcs, blade.arc_length_m), chord_fraction=chord_fraction)
     mbs = exu.SystemContainer().AddSystem()
     b = add_blade(mbs, blade, BodyOptions(model=model, static_order=static_order, damping={

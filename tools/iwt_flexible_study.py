@@ -15,7 +15,7 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 from loads.hawt import SteadyWindCase, build_steady_wind, run_steady_wind  # noqa: E402
-from turbines.bodies import BodyOptions  # noqa: E402
+from turbines.structure.bodies import BodyOptions  # noqa: E402
 
 POINTS = [(8.0, 8.55, 0.96), (11.0, 10.0, 0.96), (15.0, 10.0, 10.37)]
 

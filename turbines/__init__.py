@@ -4,10 +4,11 @@ Data flows one way: a :class:`TurbineDefinition` (this package, pure data) is tu
 structural model, which is simulated by :mod:`loads`. This package never imports :mod:`aero` or
 :mod:`loads`.
 """
-from .definition import (Blade, Layout, Material, Operation, Polar, RigidBody, Tower,
+from .definition.turbine import (Blade, Layout, Material, Operation, Polar, RigidBody, Tower,
                          TurbineDefinition)
 from .errors import DefinitionError
-from .store import list_turbines, load_polar_set, load_turbine, resolve, save_turbine
+from .definition.polar_files import load_polar_set
+from .definition.store import list_turbines, load_turbine, resolve, save_turbine
 
 __all__ = ["Blade", "DefinitionError", "Layout", "Material", "Operation", "Polar", "RigidBody",
            "Tower", "TurbineDefinition", "list_turbines", "load_polar_set", "load_turbine",

@@ -21,16 +21,21 @@ blades:
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
+import pandas as pd
 
-from .definition import Blade, Polar, _check_keys, _inertia, _number, _vector
-from .errors import DefinitionError
+from . import schema
+from .polar_files import load_polar_set
+from .tables import read_table
+from .turbine import Blade, Polar, _check_keys, _inertia, _number, _vector
+from ..errors import DefinitionError
 
-AIRFOILS = Path(__file__).parent / "data" / "airfoils"
+AIRFOILS = Path(__file__).resolve().parents[1] / "data" / "airfoils"
 SHAPES = ("h-rotor", "straight-circular-straight", "coned", "curve")
 
 
@@ -47,7 +52,7 @@ class BladeGroup:
     """Identical blades: ``count``, ``curve`` (k,2) of (r, z) [m] from root to tip, ``chord_m``
     (k,) along the curve [m], ``pitch_deg``, ``polars`` (tables at several Reynolds numbers),
     ``shape`` (the YAML mapping), ``name``; with a structure: ``blade`` (a :class:`Blade` whose
-    root frame is the group's blade-root frame, see :mod:`turbines.frames`), ``point_masses``
+    root frame is the group's blade-root frame, see :mod:`turbines.definition.frames`), ``point_masses``
     and the number of aerodynamic ``load_points``."""
 
     count: int
@@ -80,7 +85,7 @@ class BladeGroup:
 @dataclass(frozen=True, eq=False)
 class CentralBody:
     """Rigid tower and cross arm: ``mass_kg``, ``cg_m`` (3,) and ``inertia_kgm2`` (3,3) at the
-    CG, both in the rotor frame (see :mod:`turbines.frames`: origin on the axis at ground
+    CG, both in the rotor frame (see :mod:`turbines.definition.frames`: origin on the axis at ground
     level, z up, x towards the roots of blade 1 of each group)."""
 
     mass_kg: float
@@ -190,7 +195,6 @@ def shape_curve(shape: Mapping, folder: Path, where: str, source: str, n: int = 
         r = num("root_radius_m", "nonneg") + s * np.sin(beta)
         z = _number(shape["root_height_m"], f"{where}.root_height_m", source) + s * np.cos(beta)
         return np.column_stack([r, z])
-    import pandas as pd
     path = folder / str(shape["file"])
     if not path.is_file():
         raise DefinitionError("blade curve file not found", str(path))
@@ -216,7 +220,6 @@ def _chord(spec: Any, curve: np.ndarray, where: str, source: str) -> np.ndarray:
 
 
 def _polars(spec: Any, folder: Path, where: str, source: str):
-    from .store import load_polar_set
     if not isinstance(spec, str) or not spec:
         raise DefinitionError("expected 'airfoil:NAME' or the path of a polar index CSV", source,
                               where, spec)
@@ -235,10 +238,6 @@ def _polars(spec: Any, folder: Path, where: str, source: str):
 def _structure(spec: Any, groups: list, folder: Path, source: str):
     """Parse ``structure:``: the central body and, per blade group (by name), the structure
     table, point masses and load points. Returns (central body, gravity, updated groups)."""
-    import dataclasses
-
-    from . import schema
-    from .tables import read_table
     _check_keys(spec, {"central_body", "blades", "gravity_m_s2"}, {"central_body", "blades"},
                 "structure", source)
     cb = spec["central_body"]
@@ -271,7 +270,6 @@ def _structure(spec: Any, groups: list, folder: Path, source: str):
                                   str(folder / b["structure"]), "r_m", float(table["r_m"].iloc[-1]))
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g.curve, axis=0), axis=1))])
         k = np.linspace(0, len(arc) - 1, 41).round().astype(int)
-        import pandas as pd
         thick = float(np.mean([p.rel_thickness_pct for p in g.polars]))
         geometry = pd.DataFrame({"z_m": arc[k], "chord_m": g.chord_m[k], "twist_deg": 0.0,
                                  "rel_thickness_pct": thick, "x_pa": 0.25, "prebend_m": 0.0,

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .errors import DefinitionError
+from ..errors import DefinitionError
 
 
 @dataclass(frozen=True)

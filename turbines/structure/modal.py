@@ -15,101 +15,16 @@ from dataclasses import dataclass
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-import scipy.linalg
+import pandas as pd
+from scipy.optimize import curve_fit
 
-from . import frames
-from .beamfe import blade_fe
-from .bodies import BodyOptions, CmsBody, add_blade, add_tower, number_labels
-
-
-@dataclass(frozen=True)
-class Mode:
-    """One mode: ``label`` (e.g. 'flap 1'), undamped natural frequency [Hz], damping ratio [-]."""
-
-    label: str
-    frequency_hz: float
-    damping_ratio: float
-
-    def as_dict(self) -> dict:
-        return {"label": self.label, "frequency_hz": self.frequency_hz,
-                "damping_ratio": self.damping_ratio}
-
-
-def _settings(h=0.01, end=1.0):
-    s = exu.SimulationSettings()
-    s.timeIntegration.numberOfSteps = int(round(end / h))
-    s.timeIntegration.endTime = end
-    s.timeIntegration.generalizedAlpha.spectralRadius = 0.7
-    s.timeIntegration.newton.useModifiedNewton = True
-    s.timeIntegration.newton.relativeTolerance = 1e-7
-    s.timeIntegration.newton.absoluteTolerance = 1e-2   # [N]: residuals scale with EA ~ 1e10 N
-    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.solution.file.write = False
-    s.show.computationTime = False
-    s.show.statistics = False
-    return s
-
-
-def _node_coordinates(mbs, nodes) -> list[int]:
-    out = []
-    for n in nodes:
-        out += list(mbs.systemData.GetNodeLTGODE2(n))
-    return out
-
-
-def system_matrices(mbs):
-    """Mass, stiffness, damping (ODE2, dense) and the constraint Jacobian C_q at the initial
-    state, obtained from Exudyn's static solver as ``ComputeODE2Eigenvalues`` does (done here
-    because its complex branch fails with ``constrainedCoordinates`` in 1.13.6)."""
-    settings = exu.SimulationSettings()
-    settings.solution.file.write = False
-    settings.staticSolver.verboseMode = 0
-    solver = exu.MainSolverStatic()
-    solver.InitializeSolver(mbs, settings)
-    n, n_ae = solver.GetODE2size(), solver.GetAEsize()
-    solver.ComputeMassMatrix(mbs)
-    M = np.array(solver.GetSystemMassMatrix())
-    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=-1, scalarFactor_ODE2_t=0,
-                                  scalarFactor_ODE1=0)
-    K = np.array(solver.GetSystemJacobian())[:n, :n]
-    solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=0, scalarFactor_ODE2_t=-1,
-                                  scalarFactor_ODE1=0)
-    D = np.array(solver.GetSystemJacobian())[:n, :n]
-    Cq = np.zeros((0, n))
-    if n_ae:
-        solver.ComputeJacobianAE(mbs, scalarFactor_ODE2=1.0, scalarFactor_ODE2_t=0.0,
-                                 scalarFactor_ODE1=0.0, velocityLevel=False)
-        Cq = np.array(solver.GetSystemJacobian())[n:n + n_ae, :n]
-    solver.FinalizeSolver(mbs, settings)
-    return M, K, D, Cq
-
-
-def complex_modes(mbs, fixed: list[int], n: int):
-    """Damped modes with ``fixed`` ODE2 coordinates held and the system's constraints enforced
-    (null-space projection): (omega_n [rad/s], zeta, displacement eigenvectors (n_coords, n))."""
-    M, K, D, Cq = system_matrices(mbs)
-    size = M.shape[0]
-    rows = [Cq] + [np.eye(size)[fixed]] if fixed else [Cq]
-    C = np.vstack(rows)
-    C = C[np.abs(C).sum(1) > 0]
-    if len(C):
-        _, sv, vt = np.linalg.svd(C)
-        rank = int((sv > 1e-10 * sv.max()).sum())
-        N = vt[rank:].T
-    else:
-        N = np.eye(size)
-    Mr, Kr, Dr = (N.T @ A @ N for A in (M, K, D))
-    nf = N.shape[1]
-    # generalised state-space form: a (nearly) singular mass (ANCF slopes) gives infinite roots
-    A = np.block([[np.zeros((nf, nf)), np.eye(nf)], [-Kr, -Dr]])
-    B = np.block([[np.eye(nf), np.zeros((nf, nf))], [np.zeros((nf, nf)), Mr]])
-    lam, vec = scipy.linalg.eig(A, B)
-    keep = np.isfinite(lam) & (lam.imag > 1e-6) & (np.abs(lam) < 1e6)
-    lam, vec = lam[keep], vec[:nf, keep]
-    order = np.argsort(np.abs(lam))[:n]
-    lam, vec = lam[order], vec[:, order]
-    wn = np.abs(lam)
-    return wn, -lam.real / wn, N @ vec
+from ..definition import frames
+from .bodies import BodyOptions, CmsBody, add_blade, add_tower, blade_stations
+from .eigen import (BLADE_PARTS, TOWER_PARTS, Mode, assembled_modes, complex_modes,
+                    current_body_rotation, family,
+                    node_coordinates, solver_settings, system_matrices)
+from .hawt import RotorMode, TurbineModel, TurbineOptions
+from .mass import inertia6, rna_rigid_body
 
 
 def blade_modes(blade, options: BodyOptions = BodyOptions(), rpm: float = 0.0, n_modes: int = 8,
@@ -135,54 +50,7 @@ def blade_modes(blade, options: BodyOptions = BodyOptions(), rpm: float = 0.0, n
         extra = []
     else:
         body, extra = _spin_up(mbs, blade, options, layout, omega, spin_up_s, settle_s)
-    fixed = _node_coordinates(mbs, _root_nodes(body)) + extra
-    M = system_matrices(mbs)[0]
-    wn, zeta, disp = complex_modes(mbs, fixed, n_modes)
-    families = [_family(mbs, body, M, disp[:, k], BLADE_PARTS) for k in range(len(wn))]
-    return [Mode(l, float(w / (2 * np.pi)), float(z))
-            for l, w, z in zip(number_labels(families), wn, zeta)]
-
-
-BLADE_PARTS = ("edge", "flap", "axial", "torsion")      # body x, y, z translation; rotation
-TOWER_PARTS = ("fore-aft", "side-side", "axial", "torsion")
-
-
-def _family(mbs, body, M, v, parts) -> str:
-    """Mode family by kinetic-energy share: translations along the body axes (x, y, z) and
-    rotational coordinates (torsion; bending rotary inertia is small in comparison)."""
-    if isinstance(body, CmsBody):
-        idx = list(mbs.systemData.GetNodeLTGODE2(body.modal_node))
-        u = body.basis @ v[idx]                       # complex for rotating (gyroscopic) modes
-        Mu = body.fe.M @ u
-        e = np.real(np.conj(u) * Mu).reshape(-1, 6)
-        tang = body.fe.frame[:, :, 2]
-        rot = u.reshape(-1, 6)[:, 3:]
-        tors = np.real(np.sum(np.conj((rot * tang).sum(1)) * (Mu.reshape(-1, 6)[:, 3:] * tang).sum(1)))
-        energy = [e[:, 0].sum(), e[:, 1].sum(), e[:, 2].sum(), tors]
-    else:
-        R = _current_body_rotation(mbs, body)
-        energy = np.zeros(4)
-        for n in body.nodes:
-            c = list(mbs.systemData.GetNodeLTGODE2(n))
-            u = R.T @ v[c[:3]]
-            m = np.real(np.diag(M)[c[:3]]).mean()
-            energy[:3] += m * np.abs(u) ** 2
-            r = v[c[3:]]
-            energy[3] += np.real(np.conj(r) @ M[np.ix_(c[3:], c[3:])] @ r)
-    return parts[int(np.argmax(energy))]
-
-
-def _current_body_rotation(mbs, body):
-    """Orientation (global <- body frame) of a node-based body in the linearisation state."""
-    now = np.asarray(mbs.GetNodeOutput(body.nodes[0], exu.OutputVariableType.RotationMatrix,
-                                       configuration=exu.ConfigurationType.Initial)).reshape(3, 3)
-    return now @ body.root_rotation_ref.T @ getattr(body, "body_rotation_ref", np.eye(3))
-
-
-def _root_nodes(body):
-    if isinstance(body, CmsBody):
-        return [body.node]
-    return [body.nodes[0]]
+    return assembled_modes(mbs, body, n_modes, BLADE_PARTS, extra)
 
 
 def _spin_up(mbs, blade, options, layout, omega, spin_up_s, settle_s, stations=None):
@@ -216,11 +84,11 @@ def _spin_up(mbs, blade, options, layout, omega, spin_up_s, settle_s, stations=N
     body.attach(mbs, hub_root)
     mbs.Assemble()
     if settle_s is None:           # caller runs the simulation itself
-        return body, _node_coordinates(mbs, [hub])
-    exu.SolveDynamic(mbs, _settings(0.01, spin_up_s + settle_s))
+        return body, node_coordinates(mbs, [hub])
+    exu.SolveDynamic(mbs, solver_settings(0.01, spin_up_s + settle_s))
     state = mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
     mbs.systemData.SetSystemState(state, exu.ConfigurationType.Initial)
-    return body, _node_coordinates(mbs, [hub])
+    return body, node_coordinates(mbs, [hub])
 
 
 def tower_modes(defn, options: BodyOptions = BodyOptions(model="cms"), n_modes: int = 6,
@@ -229,73 +97,16 @@ def tower_modes(defn, options: BodyOptions = BodyOptions(model="cms"), n_modes: 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     height = defn.tower.height_m
-    m, cg, J = rna_rigid_body(defn)
-    tower = add_tower(mbs, defn.tower, options, top_mass=(m, cg, J) if rna else None)
+    top = rna_rigid_body(defn)
+    tower = add_tower(mbs, defn.tower, options, top_mass=top.as_tuple() if rna else None)
     if rna:
         node = mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=[0.0, 0.0, height, 1, 0, 0, 0]))
-        b = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, mass=m, centerOfMass=list(cg),
-                                              inertia=_inertia6(J + m * (cg @ cg * np.eye(3) -
-                                                                         np.outer(cg, cg)))))
+        b = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, mass=top.mass,
+                                              centerOfMass=list(top.cg),
+                                              inertia=inertia6(top.inertia_about())))
         tower.attach_top(mbs, mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=b)))
     mbs.Assemble()
-    body = tower.body
-    fixed = _node_coordinates(mbs, _root_nodes(body))
-    M = system_matrices(mbs)[0]
-    wn, zeta, disp = complex_modes(mbs, fixed, n_modes)
-    families = [_family(mbs, body, M, disp[:, k], TOWER_PARTS) for k in range(len(wn))]
-    return [Mode(l, float(w / (2 * np.pi)), float(z))
-            for l, w, z in zip(number_labels(families), wn, zeta)]
-
-
-def _inertia6(J):
-    return [J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]]
-
-
-def rna_rigid_body(defn, azimuth: float = 0.0, pitch: float = 0.0):
-    """The rotor-nacelle assembly as one rigid body, tower-top frame: (mass [kg], CG [m],
-    inertia at the CG [kg m^2]); blades rigid at ``azimuth`` [rad] of blade 1."""
-    lay = defn.layout
-    r_ts, hub = frames.shaft_in_tower_top(np.radians(lay.shaft_tilt_deg), lay.overhang_m,
-                                          lay.shaft_height_m)
-    parts = []
-    for body in defn.rigid_bodies.values():
-        if body.frame == "tower_top":
-            parts.append((body.mass_kg, body.cg_m, body.inertia_kgm2))
-        else:
-            parts.append((body.mass_kg, hub + r_ts @ body.cg_m, r_ts @ body.inertia_kgm2 @ r_ts.T))
-    mb, cb, Jb = blade_rigid_properties(defn.blade)
-    for k in range(lay.blade_count):
-        psi = azimuth + 2 * np.pi * k / lay.blade_count
-        r_sb, o_sb = frames.blade_root_in_shaft(psi, lay.hub_radius_m, np.radians(lay.cone_deg),
-                                                pitch)
-        R = r_ts @ r_sb
-        parts.append((mb, hub + r_ts @ o_sb + R @ cb, R @ Jb @ R.T))
-    m = sum(p[0] for p in parts)
-    cg = sum(p[0] * np.asarray(p[1]) for p in parts) / m
-    J = np.zeros((3, 3))
-    for mi, ci, Ji in parts:
-        d = np.asarray(ci) - cg
-        J += Ji + mi * (d @ d * np.eye(3) - np.outer(d, d))
-    return m, cg, J
-
-
-def blade_rigid_properties(blade, fe_elements: int = 60):
-    """Blade mass [kg], CG [m] and inertia at the CG [kg m^2] in the blade-root frame."""
-    from .bodies import _tributary
-    fe = blade_fe(blade, fe_elements)
-    lumps = _tributary(fe.sections, fe.arc)
-    m = sum(l[0] for l in lumps)
-    pts = [fe.position[i] + fe.frame[i] @ l[1] for i, l in enumerate(lumps)]
-    cg = sum(l[0] * p for l, p in zip(lumps, pts)) / m
-    J = np.zeros((3, 3))
-    for i, ((mi, d, ix, iy, seg), p) in enumerate(zip(lumps, pts)):
-        R = fe.frame[i]
-        dd = R @ d
-        Jsec = R @ np.diag([ix + seg, iy + seg, ix + iy]) @ R.T - mi * (dd @ dd * np.eye(3) -
-                                                                         np.outer(dd, dd))
-        r = p - cg
-        J += Jsec + mi * (r @ r * np.eye(3) - np.outer(r, r))
-    return m, cg, J
+    return assembled_modes(mbs, tower.body, n_modes, TOWER_PARTS)
 
 
 def free_decay(blade, options: BodyOptions, rpm: float = 0.0, layout=None,
@@ -309,8 +120,6 @@ def free_decay(blade, options: BodyOptions, rpm: float = 0.0, layout=None,
     ``frequency_hz`` (undamped natural frequency of the fit), ``damping_ratio``, ``t`` [s],
     ``deflection`` [m].
     """
-    from scipy.optimize import curve_fit
-    from .bodies import blade_stations
     omega = rpm * np.pi / 30.0
     axis = {"flap": 1, "edge": 0}[direction]
     stations = blade_stations(blade, [blade.arc_length_m])
@@ -338,7 +147,7 @@ def free_decay(blade, options: BodyOptions, rpm: float = 0.0, layout=None,
             rec.append((t, (R.T @ (tip - p0) - ref)[axis]))
         return True
     mbs.SetPreStepUserFunction(prestep)
-    exu.SolveDynamic(mbs, _settings(h, hold_s + record_s))
+    exu.SolveDynamic(mbs, solver_settings(h, hold_s + record_s))
     t, y = np.array(rec).T
     t = t - t[0]
     y0 = y - y.mean()
@@ -378,7 +187,6 @@ def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
     against it; its fixed-frame frequency is f + Omega / 2 pi (FW) or f - Omega / 2 pi (BW).
     At standstill FW and BW coincide and the pair is labelled ``cyclic``.
     """
-    from .assembly import RotorMode, TurbineModel, TurbineOptions
     base = options or TurbineOptions()
     rotor = RotorMode("parked") if rpm == 0 else RotorMode("imposed", rpm)
     opts = TurbineOptions(**{**base.__dict__, "rotor": rotor, "gravity": base.gravity})
@@ -465,13 +273,13 @@ def _body_coordinates(mbs, body):
 def _blade_shape(mbs, body, M, v):
     """Family of a blade's share of a mode and a complex amplitude of it (the dominant FE
     shape component at the tip, in the blade frame)."""
-    fam = _family(mbs, body, M, v, BLADE_PARTS)
+    fam = family(mbs, body, M, v, BLADE_PARTS)
     axis = {"edge": 0, "flap": 1, "axial": 2, "torsion": 5}[fam]
     if isinstance(body, CmsBody):
         idx = list(mbs.systemData.GetNodeLTGODE2(body.modal_node))
         u = body.basis @ v[idx]
         return fam, u[-6 + axis]
-    R = _current_body_rotation(mbs, body)
+    R = current_body_rotation(mbs, body)
     c = list(mbs.systemData.GetNodeLTGODE2(body.nodes[-1]))
     u = R.T @ v[c[:3]]
     return fam, u[min(axis, 2)]
@@ -493,7 +301,6 @@ def campbell(defn, rpm_values, options=None, n_modes: int = 12):
     """Whole-turbine modes at each rotor speed [rpm]: one row per mode with ``rpm``, ``label``,
     ``frequency_hz`` (blade modes in the rotating frame), ``fixed_frame_hz`` and
     ``damping_ratio``."""
-    import pandas as pd
     rows = []
     for rpm in rpm_values:
         for m in turbine_modes(defn, options, rpm=float(rpm), n_modes=n_modes):

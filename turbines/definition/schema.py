@@ -1,6 +1,6 @@
 """Column specifications of every distribution table in a turbine definition.
 
-Frames (see :mod:`turbines.frames` and ``docs/definition-format.md``):
+Frames (see :mod:`turbines.definition.frames` and ``docs/definition-format.md``):
 
 * blade structure: along the curved centreline, in the report's local airfoil frame ``c2``
   (origin at half chord, ``x_c2`` to the leading edge, ``y_c2`` to the suction side, ``z_c2`` along

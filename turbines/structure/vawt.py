@@ -3,11 +3,11 @@
 One rigid central body (tower and cross arm) turns about the vertical axis on a revolute joint
 to the ground; every blade of every group is clamped at its root to the central body (pitch
 fixed per group); point masses (secondary rotors) sit on the blades. Blade models are chosen by
-name (:mod:`turbines.bodies`). The rotor degree of freedom is either imposed (a velocity-level
+name (:mod:`turbines.structure.bodies`). The rotor degree of freedom is either imposed (a velocity-level
 constraint holds the speed; its reaction is the rotor torque) or free against a resistant
 torque, and can be switched between the two during a run (D2.6's procedure).
 
-Frames: :mod:`turbines.frames` (global: z up, wind along +x; rotor azimuth psi from +x,
+Frames: :mod:`turbines.definition.frames` (global: z up, wind along +x; rotor azimuth psi from +x,
 counter-clockwise seen from above; VAWT blade-root frames). Arrays in and out are global.
 """
 from __future__ import annotations
@@ -19,12 +19,15 @@ import exudyn.itemInterface as eii
 import numpy as np
 import pandas as pd
 
-from . import frames
+from ..definition import frames
 from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade,
                      blade_stations)
-from .errors import DefinitionError
+from ..errors import DefinitionError
+from ..definition.blade_geometry import structural_stations
+from .beamfe import blade_fe
+from .mass import MassProperties, lumps_properties, tributary_lumps, with_point_masses
 from .simulation import SimulationModel
-from .vawt_definition import VawtDefinition
+from ..definition.vawt import VawtDefinition
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ class VawtModel(SimulationModel):
         # ---------------------------------------------------------- central body
         cb = defn.central_body
         c = cb.cg_m
-        J0 = cb.inertia_kgm2 + cb.mass_kg * (c @ c * np.eye(3) - np.outer(c, c))
+        J0 = MassProperties(cb.mass_kg, c, cb.inertia_kgm2).inertia_about()
         self.rotor_node = mbs.AddNode(eii.NodeRigidBodyRxyz(
             referenceCoordinates=[0.0] * 5 + [psi0],
             initialVelocities=[0.0] * 5 + [omega0]))
@@ -307,7 +310,7 @@ class VawtModel(SimulationModel):
     def group_states(self, velocities: bool = True, lead: float = 0.0) -> list[GroupStates]:
         """States of every blade's stations (load points, then the tip) as arrays per blade
         group (blades, stations, ...), global, now or ``lead`` [s] ahead (second-order Taylor
-        step, :meth:`turbines.bodies.Body.states`); batched for cms blades and cached for the
+        step, :meth:`turbines.structure.bodies.Body.states`); batched for cms blades and cached for the
         current state, so loads and channels of one step share them. Without ``velocities``
         the velocity fields are None (cheaper; tabulated loads need none)."""
         key = (self.time, self._state_version, float(lead))
@@ -462,38 +465,31 @@ def rotor_mass_properties(defn: VawtDefinition,
                           blade_options: BodyOptions = BodyOptions(model="rigid")) -> pd.DataFrame:
     """Mass [kg], centre of mass [m] and inertia tensor [kg m^2] of each blade (and separately
     of each point mass on it) about its root in D2.6's root axes
-    (:data:`turbines.frames.D26_ROOT_IN_BLADE_ROOT`), of the central body at its CG, and of the
+    (:data:`turbines.definition.frames.D26_ROOT_IN_BLADE_ROOT`), of the central body at its CG, and of the
     whole rotor about the origin (rotor frame, azimuth 0), from the lumped masses the Exudyn
     bodies are built from (the rigid-body equivalent of each flexible body)."""
     rows = []
     T = frames.D26_ROOT_IN_BLADE_ROOT
-    total_m, total_S, total_J = 0.0, np.zeros(3), np.zeros((3, 3))
+    in_rotor = []                                  # every part, rotor frame
     for gr in defn.groups:
         for k in range(gr.count):
             name = f"{gr.name}{k + 1}"
             Rb, o = frames.vawt_blade_root_in_rotor(2 * np.pi * k / gr.count, gr.root[0],
                                                     gr.root[1], gr.inclination_rad,
                                                     np.radians(gr.pitch_deg))
-            parts = [(name, *blade_mass_properties(gr, blade_options))]
+            parts = [(name, blade_mass_properties(gr, blade_options))]
             for j, p in enumerate(gr.point_masses):
-                pos = _pitch_axis_point(gr, p.arc_m)
-                parts.append((f"{name} point mass {j + 1}", p.mass_kg, pos,
-                              p.mass_kg * (pos @ pos * np.eye(3) - np.outer(pos, pos))))
-            for label, m, com, J in parts:
-                rows.append(_mass_row(label, m, T.T @ com, T.T @ J @ T))
-                c_r = o + Rb @ com                             # rotor frame
-                Rc = Rb @ com
-                J_cg = Rb @ J @ Rb.T - m * (Rc @ Rc * np.eye(3) - np.outer(Rc, Rc))
-                total_m += m
-                total_S += m * c_r
-                total_J += J_cg + m * (c_r @ c_r * np.eye(3) - np.outer(c_r, c_r))
+                parts.append((f"{name} point mass {j + 1}",
+                              MassProperties.point(p.mass_kg, _pitch_axis_point(gr, p.arc_m))))
+            for label, mp in parts:
+                rows.append(_mass_row(label, mp.mass, T.T @ mp.cg,
+                                      T.T @ mp.inertia_about() @ T))
+                in_rotor.append(mp.transformed(Rb, o))
     cb = defn.central_body
     rows.append(_mass_row("central body", cb.mass_kg, cb.cg_m, cb.inertia_kgm2))
-    c = cb.cg_m
-    total_m += cb.mass_kg
-    total_S += cb.mass_kg * c
-    total_J += cb.inertia_kgm2 + cb.mass_kg * (c @ c * np.eye(3) - np.outer(c, c))
-    rows.append(_mass_row("rotor", total_m, total_S / total_m, total_J))
+    in_rotor.append(MassProperties(cb.mass_kg, cb.cg_m, cb.inertia_kgm2))
+    rotor = MassProperties.total(in_rotor)
+    rows.append(_mass_row("rotor", rotor.mass, rotor.cg, rotor.inertia_about()))
     df = pd.DataFrame(rows).set_index("body")
     df.attrs["units"] = {"mass_kg": "kg", **{f"cg_{a}_m": "m" for a in "xyz"},
                          **{f"I{a}_kgm2": "kg m^2" for a in ("xx", "yy", "zz", "xy", "xz",
@@ -506,21 +502,17 @@ def rotor_mass_properties(defn: VawtDefinition,
 
 def blade_mass_properties(group, options: BodyOptions = BodyOptions(model="rigid"),
                           point_masses: bool = False):
-    """(mass [kg], centre of mass (3,) [m], inertia (3,3) [kg m^2] about the root) of one blade
-    of ``group`` (with its point masses if ``point_masses``), in its root frame B, from the
-    lumped masses the Exudyn bodies are built from."""
-    from .beamfe import blade_fe
-    from .bodies import _tributary, _with_point_masses, lumped_mass_properties
+    """Mass properties of one blade of ``group`` (with its point masses if ``point_masses``) in
+    its root frame B, from the lumped masses the Exudyn bodies are built from."""
     fe = blade_fe(group.blade, options.fe_elements)
     pms = [(p.arc_m, p.mass_kg) for p in group.point_masses] if point_masses else []
-    return lumped_mass_properties(fe, _with_point_masses(_tributary(fe.sections, fe.arc), fe.arc,
-                                                         pms))
+    return lumps_properties(fe, with_point_masses(tributary_lumps(fe.sections, fe.arc), fe.arc,
+                                                  pms))
 
 
 def _pitch_axis_point(group, arc):
     """Point of the elastic axis at ``arc`` [m] in the blade-root frame (where a point mass
     sits)."""
-    from .blade_geometry import structural_stations
     return structural_stations(group.blade, np.array([float(arc)])).position[0]
 
 

@@ -3,11 +3,11 @@
 Flexible tower clamped at the ground; rigid nacelle (with the generator stator) on the tower top;
 rigid rotor (hub and direct-drive generator rotor) on the shaft bearing, tilted; three blades on
 pitch bearings at the hub radius, coned, prebent. Blade and tower models are chosen by name
-(:mod:`turbines.bodies`). The rotor degree of freedom is imposed (constant speed, smooth ramp or
+(:mod:`turbines.structure.bodies`). The rotor degree of freedom is imposed (constant speed, smooth ramp or
 start at speed), free (against a generator torque law) or parked.
 
 Frames. The model is *built* in a simulation frame whose x axis is the tilted shaft axis
-(:func:`turbines.frames.simulation_frame`), so that the rotor angle is one Tait-Bryan coordinate
+(:func:`turbines.definition.frames.simulation_frame`), so that the rotor angle is one Tait-Bryan coordinate
 and the imposed speed a velocity-level coordinate constraint (no Python in the loop). Every
 input and output passes through that one rotation here: :class:`TurbineModel` takes and returns
 arrays in the report's global frame.
@@ -21,12 +21,13 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from . import frames
-from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, _cross, add_blade, add_tower,
+from ..definition import frames
+from ..definition.frames import cross_rows
+from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade, add_tower,
                      blade_stations)
-from .definition import TurbineDefinition
-from .errors import DefinitionError
-from .modal import rna_rigid_body
+from ..definition import TurbineDefinition
+from ..errors import DefinitionError
+from .mass import MassProperties, inertia6, rna_rigid_body
 from .simulation import SimulationModel
 
 ROTOR_MODES = ("imposed", "free", "parked")
@@ -160,11 +161,12 @@ class TurbineModel(SimulationModel):
         self.rotor_node = mbs.AddNode(eii.NodeRigidBodyRxyz(
             referenceCoordinates=list(hub) + [0.0, 0.0, 0.0],
             initialVelocities=[0.0, 0.0, 0.0, omega0, 0.0, 0.0]))
-        m, c, J = _combine(rparts)
+        hub_mass = _combine(rparts)
+        m, c, J = hub_mass
         self._rigid_parts.append((self.rotor_node, m, c, J))
         self.rotor_body = mbs.AddObject(eii.ObjectRigidBody(
-            nodeNumber=self.rotor_node, mass=m, centerOfMass=list(c), inertia=_inertia6(
-                J + m * (c @ c * np.eye(3) - np.outer(c, c)))))
+            nodeNumber=self.rotor_node, mass=m, centerOfMass=list(c),
+            inertia=inertia6(hub_mass.inertia_about())))
         rotor_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.rotor_body))
         bearing = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.nacelle_body,
                                                     localPosition=list(hub - top)))
@@ -230,14 +232,12 @@ class TurbineModel(SimulationModel):
     def _rigid(self, origin, parts, R_to_sim):
         """A rigid body on an Euler-parameter node at ``origin`` (sim) from parts given in a
         frame rotated by ``R_to_sim`` (sim <- parts frame) relative to the origin."""
-        m, c, J = _combine(parts)
-        c = R_to_sim @ c
-        J = R_to_sim @ J @ R_to_sim.T
+        props = _combine(parts).transformed(R_to_sim)
+        m, c, J = props
         node = self.mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=list(origin) +
                                                     [1.0, 0.0, 0.0, 0.0]))
         body = self.mbs.AddObject(eii.ObjectRigidBody(
-            nodeNumber=node, mass=m, centerOfMass=list(c),
-            inertia=_inertia6(J + m * (c @ c * np.eye(3) - np.outer(c, c)))))
+            nodeNumber=node, mass=m, centerOfMass=list(c), inertia=inertia6(props.inertia_about())))
         self._rigid_parts.append((node, m, c, J))
         return node, body
 
@@ -324,11 +324,11 @@ class TurbineModel(SimulationModel):
         with its modal coordinates and velocities changed by ``dq``, ``dqd`` from the current
         state (the floating frame kept)."""
         b = self._cms_blade(k)
-        kin = list(b.kinematics(self.mbs))
+        kin = b.kinematics(self.mbs)
         if dq is not None:
-            kin[6] = kin[6] + np.asarray(dq, float)
+            kin = kin._replace(q=kin.q + np.asarray(dq, float))
         if dqd is not None:
-            kin[7] = kin[7] + np.asarray(dqd, float)
+            kin = kin._replace(qd=kin.qd + np.asarray(dqd, float))
         st = b.states(self.mbs, kin=tuple(kin))
         n = self._n_load
         return States(position=st.position[:n] @ self.R.T, rotation=self.R @ st.rotation[:n],
@@ -339,7 +339,7 @@ class TurbineModel(SimulationModel):
         """Generalised forces on ``cms`` blade k's modal coordinates of forces and moments
         (n, 3) at its load stations (global frame), as :meth:`apply_blade_loads` applies them."""
         b = self._cms_blade(k)
-        A = b.kinematics(self.mbs)[1]
+        A = b.kinematics(self.mbs).rotation
         n = self._n_load
         fb = np.asarray(forces, float) @ self.R @ A          # global -> simulation -> body
         mb = np.asarray(moments, float) @ self.R @ A
@@ -396,8 +396,8 @@ class TurbineModel(SimulationModel):
             ch[f"pitch_{n}"] = pitch
             # root loads (force summation): what the blade exerts on the hub, unpitched root axes
             F, M0 = self._outboard_load(k, pts, pos)            # moment about the origin
-            blade_sums.append((F, M0 - _cross(top_now, F)))
-            M = M0 - _cross(p0, F)
+            blade_sums.append((F, M0 - cross_rows(top_now, F)))
+            M = M0 - cross_rows(p0, F)
             Ru = R_rotor @ R0
             F, M = Ru.T @ F, Ru.T @ M
             ch[f"bladeRootBending_Mx_{n}"] = M[1]      # in-plane (+ driving the rotor)
@@ -443,7 +443,7 @@ class TurbineModel(SimulationModel):
             f_in = mass[:, None] * (self.gravity - acc)
             base = self.tower.body.root_position_ref
             Fb = Fy + f_in.sum(0)
-            Mb = My + _cross(top_now - base, Fy) + _cross(pos - base, f_in).sum(0)
+            Mb = My + cross_rows(top_now - base, Fy) + cross_rows(pos - base, f_in).sum(0)
             for a, v in zip("xyz", R @ Mb):
                 ch[f"towerBottom_bendingMoment_M{a}"] = v
             for a, v in zip("xyz", R @ Fb):
@@ -488,8 +488,8 @@ class TurbineModel(SimulationModel):
             sel_e = self.load_stations.arc > arc_min
             f_ext, m_ext, p_ext = f_ext[sel_e], m_ext[sel_e], p_ext[sel_e]
         F = f_in.sum(0) + f_ext.sum(0)
-        M = _cross(pos, f_in).sum(0) + _cross(p_ext, f_ext).sum(0) + m_ext.sum(0)
-        return F, (M if about is None else M - _cross(about, F))
+        M = cross_rows(pos, f_in).sum(0) + cross_rows(p_ext, f_ext).sum(0) + m_ext.sum(0)
+        return F, (M if about is None else M - cross_rows(about, F))
 
     def _rigid_load(self, node, m, c, J, about):
         """Gravity minus inertia (d'Alembert) of a rigid part on ``node`` (CG ``c`` and inertia
@@ -501,8 +501,8 @@ class TurbineModel(SimulationModel):
         a_cg = frames.point_acceleration(self._out(node, "Acceleration"), al, w, arm)
         f = m * (self.gravity - a_cg)
         Jg = A @ J @ A.T
-        mo = -(Jg @ al + _cross(w, Jg @ w))
-        return f, mo + _cross(self._out(node, "Position") + arm - about, f)
+        mo = -(Jg @ al + cross_rows(w, Jg @ w))
+        return f, mo + cross_rows(self._out(node, "Position") + arm - about, f)
 
     def _rotor_rotation(self):
         return self._out(self.rotor_node, "RotationMatrix").reshape(3, 3)
@@ -573,24 +573,13 @@ def channel_units(columns) -> dict:
 
 
 def _merge_stations(a, b):
-    from .bodies import Stations
     return Stations(arc=np.concatenate([a.arc, b.arc]), point=np.vstack([a.point, b.point]),
                     frame=np.concatenate([a.frame, b.frame]))
 
 
-def _combine(parts):
-    """Total mass, CG and inertia at the CG of (mass, cg, inertia at own cg) parts."""
-    m = sum(p[0] for p in parts)
-    c = sum(p[0] * np.asarray(p[1], float) for p in parts) / m
-    J = np.zeros((3, 3))
-    for mi, ci, Ji in parts:
-        d = np.asarray(ci, float) - c
-        J += np.asarray(Ji, float) + mi * (d @ d * np.eye(3) - np.outer(d, d))
-    return m, c, J
-
-
-def _inertia6(J):
-    return [J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]]
+def _combine(parts) -> MassProperties:
+    """Total of (mass, cg, inertia at own cg) parts."""
+    return MassProperties.total(MassProperties(*p) for p in parts)
 
 
 def _small_rotation(R) -> np.ndarray:

@@ -1,9 +1,9 @@
 """Typed turbine definitions.
 
 A :class:`TurbineDefinition` holds everything the structural and aerodynamic models need, in SI
-units and in the frames of the IWT-7.5-164 report (see :mod:`turbines.frames`). Scalars come from
+units and in the frames of the IWT-7.5-164 report (see :mod:`turbines.definition.frames`). Scalars come from
 ``turbine.yaml``; distributions are :class:`pandas.DataFrame` tables validated against
-:mod:`turbines.schema`. Construction from a mapping (``from_dict``) rejects unknown keys and names
+:mod:`turbines.definition.schema`. Construction from a mapping (``from_dict``) rejects unknown keys and names
 the offending field, file and value.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ from typing import Any, Mapping
 import numpy as np
 import pandas as pd
 
-from .errors import DefinitionError
+from ..errors import DefinitionError
 
 FRAMES = ("tower_top", "shaft", "blade_root", "global")
 
@@ -148,7 +148,7 @@ class Operation:
 class RigidBody:
     """A rigid component: mass, centre of gravity and inertia tensor at the CG.
 
-    ``cg_m`` and the inertia axes are given in the named ``frame`` (see :mod:`turbines.frames`):
+    ``cg_m`` and the inertia axes are given in the named ``frame`` (see :mod:`turbines.definition.frames`):
     ``tower_top`` (x downwind, z up, origin on the tower axis at the tower top plane) or ``shaft``
     (x along the tilted shaft axis, pointing downwind, origin at the hub centre).
     """

@@ -1,7 +1,7 @@
 """Blade geometry in the blade-root frame: centreline, section frames, structural stations.
 
 Pure numpy; shared by the structural models and the aerodynamics (which may import it).
-All positions are in the blade-root frame B (see :mod:`turbines.frames`) at pitch 0, in metres.
+All positions are in the blade-root frame B (see :mod:`turbines.definition.frames`) at pitch 0, in metres.
 """
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .definition import Blade
+from .turbine import Blade
 from .frames import principal_in_section, section_in_blade_root
 
 

@@ -26,7 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .frames import skew as _skew
+from ..definition.blade_geometry import structural_stations
+from ..definition.frames import skew as _skew
 
 _GX, _GW = np.polynomial.legendre.leggauss(6)
 _GX, _GW = 0.5 * (_GX + 1.0), 0.5 * _GW
@@ -247,7 +248,6 @@ def blade_sections(blade, shear_centre: bool = True) -> tuple[SectionTable, obje
     """Section table of a blade at its own structural stations, and the stations' geometry;
     without ``shear_centre`` the shear centre is put at the elastic centre (torsion about the
     elastic axis, as in Exudyn's geometrically exact beam)."""
-    from .blade_geometry import structural_stations
     st = structural_stations(blade)
     table = SectionTable(arc=st.arc, ea=st.ea, ei_x=st.ei_flap, ei_y=st.ei_edge, gj=st.gj,
                          ga_x=st.ga_edge, ga_y=st.ga_flap, mass=st.mass,
@@ -261,7 +261,6 @@ def blade_fe(blade, n_elements: int = 30, spacing: str = "uniform",
              shear_centre: bool = True) -> BeamFE:
     """Beam FE of a blade in the blade-root frame (pitch 0); node arcs uniform or ``"tip"``
     (refined towards the tip); ``shear_centre`` as in :func:`blade_sections`."""
-    from .blade_geometry import structural_stations
     table, _ = blade_sections(blade, shear_centre)
     u = np.linspace(0.0, 1.0, n_elements + 1)
     arc = blade.arc_length_m * (np.sin(0.5 * np.pi * u) if spacing == "tip" else u)

@@ -16,8 +16,8 @@ import pandas as pd
 
 
 class SimulationModel:
-    """Base of :class:`turbines.assembly.TurbineModel` and
-    :class:`turbines.vawt_assembly.VawtModel`."""
+    """Base of :class:`turbines.structure.hawt.TurbineModel` and
+    :class:`turbines.structure.vawt.VawtModel`."""
 
     threads: int = 1
     status: str = "built"

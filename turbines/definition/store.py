@@ -7,6 +7,7 @@ YAML mapping declared under ``variants:``; loading it merges the override before
 from __future__ import annotations
 
 import copy
+import dataclasses
 import os
 from pathlib import Path
 from typing import Any, Mapping
@@ -14,12 +15,14 @@ from typing import Any, Mapping
 import yaml
 
 from . import schema
-from .definition import (Blade, Layout, Material, Operation, Polar, RigidBody, Tower,
+from .turbine import (Blade, Layout, Material, Operation, Polar, RigidBody, Tower,
                          TurbineDefinition, _check_keys, scalars_from_dict)
-from .errors import DefinitionError
+from ..errors import DefinitionError
+from .polar_files import load_polar_set, save_polar_set
 from .tables import read_table, write_table
+from .vawt import build_vawt
 
-DATA_DIR = Path(__file__).parent / "data"
+DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 FORMAT_VERSION = 1
 _TOP_KEYS = {"format_version", "name", "kind", "description", "layout", "operation", "blade",
              "tower", "rigid_bodies", "variants", "variant"}
@@ -94,7 +97,6 @@ def _with_variant(raw: Mapping, variant: str | None, source: str, top: bool):
 
 
 def _load_vawt(raw: Mapping, path: Path, variant: str | None):
-    from .vawt_definition import build_vawt
     source = str(path)
     data, variants = _with_variant(raw, variant, source, top=False)   # keys checked when built
     return build_vawt(data, path.parent, source, variants)
@@ -164,27 +166,6 @@ def _load_blade(spec: Any, folder: Path, source: str) -> Blade:
     return Blade(structure=structure, geometry=geometry, polars=polars, matrices=matrices)
 
 
-def load_polar_set(index_path: Path) -> tuple[Polar, ...]:
-    """Read a polar index CSV and every polar it lists; check each spans -180..180 deg."""
-    index_path = Path(index_path)
-    index = read_table(index_path, schema.POLAR_INDEX)
-    polars = []
-    for _, row in index.iterrows():
-        path = index_path.parent / row["file"]
-        table = read_table(path, schema.POLAR)
-        alpha = table["alpha_deg"].to_numpy()
-        if alpha[0] > -180 + 1e-6 or alpha[-1] < 180 - 1e-6:
-            raise DefinitionError("polar must span -180..180 deg of angle of attack", str(path),
-                                  "alpha_deg", f"{alpha[0]}..{alpha[-1]}")
-        polars.append(Polar(name=row["name"], rel_thickness_pct=float(row["rel_thickness_pct"]),
-                            reynolds=float(row["reynolds"]), table=table))
-    names = [p.name for p in polars]
-    dup = {n for n in names if names.count(n) > 1}
-    if dup:
-        raise DefinitionError("polar names must be unique", str(index_path), "name", sorted(dup)[0])
-    return tuple(polars)
-
-
 def _load_tower(spec: Any, folder: Path, source: str) -> Tower:
     _check_keys(spec, {"sections", "materials"}, {"sections", "materials"}, "tower", source)
     path = _file(spec, "sections", folder, "tower", source)
@@ -236,17 +217,5 @@ def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
     return target
 
 
-def save_polar_set(polars, folder: Path) -> None:
-    """Write polars as one CSV each plus ``index.csv``."""
-    import pandas as pd
-    rows = []
-    for p in polars:
-        write_table(p.table, folder / f"{p.name}.csv", schema.POLAR)
-        rows.append({"name": p.name, "file": f"{p.name}.csv",
-                     "rel_thickness_pct": p.rel_thickness_pct, "reynolds": p.reynolds})
-    write_table(pd.DataFrame(rows), folder / "index.csv", schema.POLAR_INDEX)
-
-
 def _scalars(obj) -> dict:
-    import dataclasses
     return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}

@@ -1,0 +1,225 @@
+"""Builders: :func:`add_blade` and :func:`add_tower` turn a definition into a body by model name."""
+from __future__ import annotations
+
+import hashlib
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+
+from ...definition.blade_geometry import structural_stations
+from ...errors import DefinitionError
+from ..eigen import BLADE_PARTS, assembled_modes
+from ..beamfe import BeamFE, blade_fe, blade_sections, tower_fe
+from ..reduction import blade_families, craig_bampton, tower_families, uniform_load_patterns
+from ..mass import nearest, tributary_lumps, with_point_masses
+from .base import Body, Stations, blade_stations, _along_axis, _beam_node_frame
+from .chain import AncfBody, BeamBody
+from .cms import CmsBody
+from .options import DEFAULT_ELEMENTS, DEFAULT_MODES, BodyOptions
+from .rigid import RigidBody
+
+
+def _damping_betas(fe: BeamFE, damping, families_of, n=16) -> dict:
+    """Stiffness-proportional factors beta = 2 zeta / omega_1 per family (first mode of each)."""
+    f, phi = fe.modes(n=n)
+    fams = families_of(phi)
+    beta = {}
+    for fam, fr in zip(fams, f):
+        beta.setdefault(fam, 2 * damping.get(fam, damping["other"]) / (2 * np.pi * fr))
+    first = 2 * damping["other"] / (2 * np.pi * f[0])
+    return {k: beta.get(k, first) for k in ("flap", "edge", "torsion", "axial", "fore-aft",
+                                             "side-side")}
+
+
+def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0, 0, 0),
+              root_rotation=np.eye(3), stations: Stations | None = None, gravity=(0, 0, 0),
+              angular_velocity=(0, 0, 0), rotation_centre=(0, 0, 0),
+              rotation_axis_body=None, rotation_point_body=None, betas=None,
+              point_masses=()) -> Body:
+    """Add a blade body with its root frame at ``root_position`` [m] and orientation
+    ``root_rotation`` (global <- blade root frame B, pitch included); attach it with a joint to
+    ``body.root_marker``.
+
+    ``point_masses`` are (arc [m], mass [kg]) pairs rigidly attached on the elastic axis at the
+    FE / beam node nearest to the arc (e.g. the X-Rotor's secondary rotors); they enter the
+    mass matrix the modes are computed from, the rigid-body properties and the load recovery.
+
+    ``angular_velocity`` [rad/s] and ``rotation_centre`` [m] (global) set an initial rigid
+    rotation. For ``cms`` bodies the geometric stiffness is for rotation at
+    ``options.reference_speed_rad_s`` about ``rotation_axis_body`` through
+    ``rotation_point_body`` (body frame; default: the ``angular_velocity`` axis through
+    ``rotation_centre``).
+    """
+    o = np.asarray(root_position, float)
+    R = np.asarray(root_rotation, float)
+    g = np.asarray(gravity, float)
+    w = np.asarray(angular_velocity, float)
+    c = np.asarray(rotation_centre, float)
+    stations = blade_stations(blade) if stations is None else stations
+    model = options.model
+    if point_masses and model == "ancf":
+        raise DefinitionError("ancf blades take no point masses; use cms, beam or rigid", None,
+                              "point_masses", list(point_masses))
+    fe = blade_fe(blade, options.fe_elements,
+                  shear_centre=options.shear_centre is not False and model in ("cms", "rigid"))
+    if point_masses:
+        fe = BeamFE(position=fe.position, frame=fe.frame, arc=fe.arc, sections=fe.sections,
+                    point_masses=[(nearest(fe.arc, a), m, np.zeros(3), np.zeros((3, 3)))
+                                  for a, m in point_masses])
+    lumps = with_point_masses(tributary_lumps(fe.sections, fe.arc), fe.arc, point_masses)
+    if model == "rigid":
+        return RigidBody(mbs, fe, lumps, o, R, stations, g, w, c)
+    if model == "cms":
+        basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["blade"],
+                                 static_loads=uniform_load_patterns(fe, options.static_order)
+                                 if options.static_modes else None)
+        axis, point = rotation_axis_body, rotation_point_body
+        if axis is None:
+            axis = R.T @ w if np.linalg.norm(w) > 0 else np.array([1.0, 0.0, 0.0])
+            point = R.T @ (c - o)
+        KG, _ = fe.rotation_matrices(axis, point)
+        KG_unit = basis.T @ KG @ basis
+        body = CmsBody(mbs, fe, lumps, basis,
+                       _families_reduced(basis, blade_families(fe)), options.damping,
+                       options.reference_speed_rad_s**2 * KG_unit, o, R, stations, g, w, c,
+                       foreshortening=options.foreshortening,
+                       mode_damping=options.mode_damping)
+        body.KG_unit_r = KG_unit
+        return body
+    beta = betas if betas is not None else _calibrated_betas(blade, options, fe)
+    n_el = options.n_elements or DEFAULT_ELEMENTS[model]
+    arc = np.linspace(0.0, blade.arc_length_m, n_el + 1)
+    nodes = structural_stations(blade, arc)
+    table, _ = blade_sections(blade)
+    glob = Stations(arc=stations.arc, point=o + stations.point @ R.T,
+                    frame=np.einsum("ij,njk->nik", R, stations.frame))
+    if model == "beam":
+        node_R = np.array([R @ _beam_node_frame(r) for r in _along_axis(nodes.r_ec,
+                                                                           nodes.position)])
+        body = BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
+                        point_masses=point_masses)
+    else:
+        body = AncfBody(mbs, blade, arc, table, beta, o, R, glob, g, w, c)
+    body.body_rotation_ref = R
+    return body
+
+
+_BETA_CACHE: dict = {}
+
+
+def _calibrated_betas(blade, options: BodyOptions, fe: BeamFE) -> dict:
+    """Damper factors for ``beam``/``ancf`` blades such that the first flap, edge and torsion
+    modes of the clamped body have the requested damping ratios: start from 2 zeta / omega_1 of
+    the beam FE, measure the body's own damped modes, rescale once per family."""
+    # keyed on the FE's content (not on id(blade), which Python reuses)
+    digest = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes()
+                                   for a in (fe.K, fe.M, fe.arc))).hexdigest()
+    key = (digest, options.model, options.n_elements, tuple(sorted(options.damping.items())))
+    if key in _BETA_CACHE:
+        return dict(_BETA_CACHE[key])
+    beta = _damping_betas(fe, options.damping, blade_families(fe))
+    for _ in range(2):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        body = add_blade(mbs, blade, options, betas=beta)
+        body.clamp(mbs)
+        mbs.Assemble()
+        measured = assembled_modes(mbs, body, 14, BLADE_PARTS)
+        for fam in ("flap", "edge", "torsion"):
+            first = next((m for m in measured if m.label == f"{fam} 1"), None)
+            if first is not None and first.damping_ratio > 0:
+                beta[fam] *= options.damping[fam] / first.damping_ratio
+    _BETA_CACHE[key] = dict(beta)
+    return beta
+
+
+def _families_reduced(basis, labeller):
+    def fam(vec_reduced):
+        return labeller(basis @ vec_reduced)
+    return fam
+
+
+class TowerBody:
+    """A tower: ``body`` (the flexible body, base frame = global axes at the base) and
+    ``top_marker``, a rigid marker at the tower top for the nacelle / RNA, whose reference frame
+    has the global orientation ``top_rotation_ref``."""
+
+    def __init__(self, body, top_marker, fe, top_rotation_ref):
+        self.body, self.top_marker, self.fe = body, top_marker, fe
+        self.top_rotation_ref = top_rotation_ref
+        self.model = body.model
+
+    def attach_top(self, mbs, child_marker: int, child_rotation=np.eye(3)) -> int:
+        """Rigidly join ``child_marker`` (global reference orientation ``child_rotation``) to
+        the tower top (a top marker rotated by ``T^T C`` makes the joint frames coincide)."""
+        rel = self.top_rotation_ref.T @ np.asarray(child_rotation)
+        top = self._top_marker(mbs, rel)
+        return mbs.AddObject(eii.GenericJoint(markerNumbers=[child_marker, top],
+                                              constrainedAxes=[1] * 6))
+
+
+def add_tower(mbs, tower, options: BodyOptions = BodyOptions(), base_position=(0, 0, 0),
+              gravity=(0, 0, 0), clamp=True, top_mass=None, base_rotation=np.eye(3),
+              top_only: bool = False) -> TowerBody:
+    """Add a tower (``beam`` or ``cms``), clamped to the ground at ``base_position`` when
+    ``clamp``; attach the RNA to ``tower.top_marker``.
+
+    Stations are the FE nodes (or only the top, ``top_only``). Damping is stiffness-proportional,
+    calibrated so that the first fore-aft mode of the tower
+    carrying ``top_mass`` = (mass [kg], CG offset from the top [m], inertia at the CG [kg m^2])
+    (the RNA) has the ratio ``options.damping['fore-aft']`` (component modal damping would be
+    diluted by the heavy top mass).
+    """
+    if options.model not in ("beam", "cms"):
+        raise DefinitionError("a tower is a 'beam' or 'cms' body", None, "model", options.model)
+    o = np.asarray(base_position, float)
+    Rb = np.asarray(base_rotation, float)       # (simulation frame <- tower frame: x, y, z up)
+    g = np.asarray(gravity, float)
+    fe = tower_fe(tower, options.fe_elements)
+    top = fe.n_nodes - 1
+    f_top, phi_top = tower_fe(tower, options.fe_elements, top_mass).modes(n=6)
+    fam = tower_families(fe)(phi_top)
+    f_fa = next(f for f, k in zip(f_top, fam) if k == "fore-aft")
+    beta_t = 2 * options.damping["fore-aft"] / (2 * np.pi * f_fa)
+    zero = np.zeros(3)
+    keep = slice(top, top + 1) if top_only else slice(None)   # stations: FE nodes or the top
+    st = Stations(arc=fe.arc[keep].copy(), point=fe.position[keep].copy(),
+                  frame=fe.frame[keep].copy())
+    if options.model == "cms":
+        basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["tower"], interface=(top,))
+        body = CmsBody(mbs, fe, tributary_lumps(fe.sections, fe.arc), basis,
+                       _families_reduced(basis, tower_families(fe)), options.damping,
+                       np.zeros((basis.shape[1],) * 2), o, Rb, st, g, zero, zero,
+                       interface=(top,), beta=beta_t)
+        top_marker = body.interface_markers[0]
+        top_R = Rb
+        ids = [6 * top + j for j in range(6)]
+
+        def make_top(mbs_, rel):
+            return mbs_.AddMarker(eii.MarkerSuperElementRigid(
+                bodyNumber=body.body, meshNodeNumbers=ids, weightingFactors=[1 / 6] * 6,
+                localHT=exu.HT(rotation=rel, translation=list(body.interface_offset(top)))))
+    else:
+        beta = {k: beta_t for k in ("flap", "edge", "torsion", "axial")}
+        z = tower_fe(tower, options.n_elements or 20).arc       # nodes at the section steps
+        R_node = Rb @ _beam_node_frame(np.eye(3))
+        pos = o + np.column_stack([np.zeros_like(z), np.zeros_like(z), z]) @ Rb.T
+        glob = Stations(arc=st.arc, point=o + st.point @ Rb.T,
+                        frame=np.einsum("ij,njk->nik", Rb, st.frame))
+        body = BeamBody(mbs, pos, np.repeat(R_node[None], len(z), 0), z, fe.sections, beta,
+                        glob, g, zero, zero)
+        body.body_rotation_ref = Rb
+        top_marker = body.node_markers[-1]
+        top_R = R_node
+
+        def make_top(mbs_, rel):
+            return mbs_.AddMarker(eii.MarkerNodeRigid(nodeNumber=body.nodes[-1], localHT=exu.HT(
+                rotation=rel, translation=[0.0, 0.0, 0.0])))
+    if clamp:
+        body._clamp_joint = body.clamp(mbs)
+    tb = TowerBody(body, top_marker, fe, top_R)
+    tb._top_marker = make_top
+    return tb
+
+

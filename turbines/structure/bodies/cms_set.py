@@ -1,0 +1,103 @@
+"""All cms blades of a rotor advanced in one stacked step (:class:`CmsBladeSet`)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...definition import frames
+from ...definition.frames import cross_rows
+from .cms import Kinematics, advance_kinematics
+
+
+class CmsBladeSet:
+    """Vectorised station states and loads of several identical ``cms`` blades (same FE,
+    basis and stations): one evaluation per step for all blades instead of one per blade."""
+
+    def __init__(self, bodies: list):
+        self.bodies = bodies
+        b0 = bodies[0]
+        self.point, self.frames, self.u, self.r = b0._point, b0._frames, b0._u, b0._r
+        n, _, nm = self.u.shape
+        # station shapes as 2D matrices: one matmul per step instead of einsums
+        self._U = self.u.reshape(3 * n, nm)
+        self._Rs = self.r.reshape(3 * n, nm)
+        self._fs = b0.foreshortening
+        self._identity_frames = bool(np.allclose(self.frames, np.eye(3), atol=1e-14))
+        self._lump_local = b0._lump_pos
+        self._lump_S = b0._lump_shapes.reshape(-1, nm)          # (3 k, nm)
+
+    def _stacked(self, mbs, lead: float = 0.0):
+        """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) and moved
+        ``lead`` ahead in one batched step (one rotation conversion for all blades)."""
+        kin = Kinematics(*(np.array(x) for x in zip(*(b.kinematics(mbs) for b in self.bodies))))
+        return advance_kinematics(kin, lead) if lead else kin
+
+    def kinematics(self, mbs, lead: float = 0.0):
+        """Frame position, rotation, velocity, angular velocity and modal coordinates and
+        velocities of every blade, arrays (B, ...); ``lead`` [s] ahead as
+        :meth:`CmsBody.kinematics`."""
+        r, A, v, w, _, _, q, qd, _ = self._stacked(mbs, lead)
+        return r, A, v, w, q, qd
+
+    def _local(self, q, qd=None):
+        """Station positions (B, n, 3) in each blade's floating-frame axes, and the
+        foreshortening velocity correction (None without ``qd`` or foreshortening)."""
+        local = self.point + (q @ self._U.T).reshape(len(q), len(self.point), 3)
+        if self._fs is None:
+            return local, None
+        dp, dv = self._fs(q, qd)
+        return local + dp, dv
+
+    def channel_kinematics(self, mbs):
+        """What the output channels need, from one read of the coordinates, arrays per blade
+        (B, ...), global: station positions (n,3), lumped-mass positions and accelerations
+        (k,3) (as :meth:`CmsBody.mass_points`), root (frame) positions (3,) and rotations."""
+        r, A, v, w, a0, al, q, qd, qdd = self._stacked(mbs)
+        B, k = len(q), len(self._lump_local)
+        AT = A.transpose(0, 2, 1)
+        stations = r[:, None] + self._local(q)[0] @ AT
+        arm = (self._lump_local + (q @ self._lump_S.T).reshape(B, k, 3)) @ AT
+        rel_v = (qd @ self._lump_S.T).reshape(B, k, 3) @ AT
+        rel_a = (qdd @ self._lump_S.T).reshape(B, k, 3) @ AT
+        acc = frames.point_acceleration(a0[:, None], al[:, None], w[:, None], arm, rel_v, rel_a)
+        return stations, r[:, None] + arm, acc, r, A
+
+    def states(self, mbs, velocities: bool = True, lead: float = 0.0):
+        """(position, rotation, velocity, angular_velocity) arrays (B, n, ...), global, now or
+        ``lead`` [s] ahead (see :meth:`Body.states`); the velocities are None unless
+        ``velocities`` (tabulated loads need positions and frames only)."""
+        r, A, v, w, q, qd = self.kinematics(mbs, lead)
+        B, n = len(q), len(self.point)
+        local, dv = self._local(q, qd if velocities else None)       # body axes
+        AT = A.transpose(0, 2, 1)
+        arm = local @ AT
+        theta = (q @ self._Rs.T).reshape(B, n, 3)
+        rot = frames.rotation_from_vector(theta)
+        if not self._identity_frames:
+            rot = rot @ self.frames
+        rot = A[:, None] @ rot
+        self._cache = (r, A, q, arm)
+        if not velocities:
+            return r[:, None] + arm, rot, None, None
+        rel_v = (qd @ self._U.T).reshape(B, n, 3)
+        if dv is not None:
+            rel_v = rel_v + dv
+        vel = v[:, None] + cross_rows(w[:, None], arm) + rel_v @ AT
+        angvel = w[:, None] + (qd @ self._Rs.T).reshape(B, n, 3) @ AT
+        return r[:, None] + arm, rot, vel, angvel
+
+    def apply_loads(self, mbs, force, moment):
+        """force, moment (B, n, 3) global at the stations as the last :meth:`states` gave them
+        (same lead)."""
+        r, A, q, arm = self._cache
+        B, n = force.shape[:2]
+        F = (force @ A).reshape(B, 3 * n)                           # body axes
+        M = (moment @ A).reshape(B, 3 * n)
+        gen = F @ self._U + M @ self._Rs
+        total_f = force.sum(1)
+        total_m = (cross_rows(arm, force) + moment).sum(1)
+        for k, b in enumerate(self.bodies):
+            mbs.SetLoadParameter(b._frame_loads[0], "loadVector", total_f[k].tolist())
+            mbs.SetLoadParameter(b._frame_loads[1], "loadVector", total_m[k].tolist())
+            for load, value in zip(b._modal_loads, gen[k]):
+                mbs.SetLoadParameter(load, "load", float(value))
+
