@@ -23,8 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from turbines.definition import frames
+from turbines.definition.blade_geometry import sections_at_z, z_of_arc
+from turbines.registry import Registry
+from turbines.typed import Config, option
 
-from .polars import StationPolars
+from .polars import PolarTable, StationPolars
 
 
 @dataclass(frozen=True)
@@ -53,11 +56,9 @@ class RotorGeometry:
     air_density: float = 1.225
 
     @classmethod
-    def from_turbine(cls, defn, n_stations: int = 30, arcs=None) -> "RotorGeometry":
+    def from_turbine(cls, defn, n_stations: int = 30, arcs=None) -> RotorGeometry:
         """Stations at the centres of ``n_stations`` equal strips of the blade arc (or at
         ``arcs``), from a :class:`turbines.TurbineDefinition`."""
-        from turbines.definition.blade_geometry import sections_at_z, z_of_arc
-        from .polars import PolarTable
         blade, lay = defn.blade, defn.layout
         L = blade.arc_length_m
         arcs = L * (np.arange(n_stations) + 0.5) / n_stations if arcs is None else np.asarray(arcs)
@@ -173,7 +174,8 @@ def spera_induction(k: np.ndarray, a_c: float = 0.2) -> np.ndarray:
     return np.where(high, ah, k / (1.0 + k))
 
 
-HIGH_INDUCTION = ("buhl", "glauert", "spera")
+#: high-induction corrections of the momentum branch (:func:`axial_induction` dispatches here)
+HIGH_INDUCTION = Registry("high-induction model")
 
 #: below this local speed ratio |Vy / Vx| an element counts as not turning: it carries no
 #: induction (as in CCBlade and AeroDyn for Vy = 0). Momentum balance has no meaning there, and
@@ -194,11 +196,7 @@ def axial_induction(k: np.ndarray, F: np.ndarray, model: str) -> np.ndarray:
     without a correction Ning's residual has two roots in 0 < phi < pi/2 for a loaded rotor
     (the second at a > 0.5) and the bracket lands on the propeller-brake branch (for the
     IWT-7.5-164 at its design point: a > 1, C_P < 0)."""
-    if model == "buhl":
-        return buhl_induction(k, F)
-    if model == "glauert":
-        return glauert_induction(k)
-    return spera_induction(k)
+    return HIGH_INDUCTION.get(model)(k, F)
 
 
 def prandtl(B, r, R, R_hub, sphi, tip=True, hub=True):
@@ -215,25 +213,26 @@ def prandtl(B, r, R, R_hub, sphi, tip=True, hub=True):
     return np.maximum(F, 1e-6)
 
 
+HIGH_INDUCTION.register("buhl", lambda k, F: buhl_induction(k, F),
+                        "Buhl's continuous empirical thrust relation (default)")
+HIGH_INDUCTION.register("glauert", lambda k, F: glauert_induction(k),
+                        "Glauert's empirical relation")
+HIGH_INDUCTION.register("spera", lambda k, F: spera_induction(k),
+                        "Spera's linear relation above a_c = 0.2")
+
+
 @dataclass(frozen=True)
-class BEMOptions:
+class BEMOptions(Config):
     """Physics switches (keyword options as in CCBlade)."""
 
-    tip_loss: bool = True
-    hub_loss: bool = True
-    wake_rotation: bool = True
-    drag_in_induction: bool = True
-    high_induction: str = "buhl"          # one of HIGH_INDUCTION (axial_induction)
-    skewed_wake: bool = False
-    n_azimuth: int = 8
-
-    def __post_init__(self):
-        if self.high_induction not in HIGH_INDUCTION:
-            raise ValueError(f"BEMOptions.high_induction: unknown model {self.high_induction!r}; "
-                             f"choose one of {HIGH_INDUCTION}")
-        if not (isinstance(self.n_azimuth, int) and self.n_azimuth >= 1):
-            raise ValueError(f"BEMOptions.n_azimuth must be a positive integer (got "
-                             f"{self.n_azimuth!r})")
+    tip_loss: bool = option(True, doc="Prandtl tip loss")
+    hub_loss: bool = option(True, doc="Prandtl hub loss")
+    wake_rotation: bool = option(True, doc="tangential induction")
+    drag_in_induction: bool = option(True, doc="drag in the momentum balance")
+    high_induction: str = option("buhl", choices=HIGH_INDUCTION,
+                                 doc="high-induction correction")
+    skewed_wake: bool = option(False, doc="Pitt-Peters skewed-wake correction")
+    n_azimuth: int = option(8, ge=1, doc="steady solver: azimuth sectors")
 
 
 class Elements:

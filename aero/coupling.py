@@ -23,12 +23,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from turbines.definition.frames import cross_rows as _cross
+from turbines.registry import Registry
 
-from .bem import (BEMOptions, RotorGeometry, axial_induction, pitt_peters_factor, prandtl,
-                  skew_geometry, turning)
+from .bem import (
+    BEMOptions,
+    RotorGeometry,
+    axial_induction,
+    pitt_peters_factor,
+    prandtl,
+    skew_geometry,
+    turning,
+)
 from .polars import StallTables
 
-INFLOW_MODELS = ("quasi-steady", "oye")
+#: induction dynamics of the time-domain BEM
+INFLOW_MODELS = Registry("inflow model")
+INFLOW_MODELS.register("quasi-steady", doc="induction relaxed to its momentum value in relax_s")
+INFLOW_MODELS.register("oye", doc="Oye's two-time-constant dynamic-inflow filter")
 
 
 def _unit(v):
@@ -82,7 +93,8 @@ class UnsteadyBEM:
         self.stall = StallTables(rotor.polars) if dynamic_stall else None
         self.f_sep = None
         if inflow not in INFLOW_MODELS:
-            raise ValueError(f"unknown inflow model {inflow!r}; choose one of {INFLOW_MODELS}")
+            raise ValueError(f"unknown inflow model {inflow!r}; choose one of "
+                             f"{list(INFLOW_MODELS.names())}")
         self.rotor, self.inflow, self.options, self.relax_s = rotor, inflow, options, relax_s
         self.W = None              # induced velocity (blades, stations, 2): normal, tangential
         self._stall_pos, self._stall_neg = rotor.polars.stall_angles()

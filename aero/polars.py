@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 GRID_DEG = np.linspace(-180.0, 180.0, 1441)         # 0.25 deg: the common lookup grid
 
@@ -43,7 +44,7 @@ class PolarTable:
             raise PolarError(f"{self.name or 'polar'}: alpha must increase")
 
     @classmethod
-    def from_definition(cls, polar) -> "PolarTable":
+    def from_definition(cls, polar) -> PolarTable:
         t = polar.table
         return cls(np.radians(t["alpha_deg"].to_numpy()), t["cl"].to_numpy(),
                    t["cd"].to_numpy(), t["cm"].to_numpy(), polar.rel_thickness_pct,
@@ -127,7 +128,7 @@ class StationPolars:
         return self.data.shape[0]
 
     @classmethod
-    def blend(cls, tables: list[PolarTable], thickness) -> "StationPolars":
+    def blend(cls, tables: list[PolarTable], thickness) -> StationPolars:
         thickness = np.atleast_1d(np.asarray(thickness, float))
         tabs = sorted(tables, key=lambda t: t.rel_thickness_pct)
         tt = np.array([t.rel_thickness_pct for t in tabs])
@@ -178,7 +179,6 @@ class StationPolars:
 
 def read_polar_csv(path) -> PolarTable:
     """Plain CSV with columns alpha_deg, cl, cd[, cm] (``#`` comments)."""
-    import pandas as pd
     path = Path(path)
     if not path.is_file():
         raise PolarError(f"{path}: polar file not found")

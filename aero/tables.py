@@ -21,15 +21,17 @@ D2.6's azimuth convention (wind approaching from 90 deg) are read with
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pandas as pd
 
-from turbines.errors import DefinitionError
 from turbines.definition.tables import Column, TableSpec, read_table, write_table
+from turbines.errors import DefinitionError
+
+from .vawt import dms, rotors_from_definition
 
 LOAD_TABLE = TableSpec(
     name="VAWT load table",
@@ -64,7 +66,7 @@ class GroupLoadTable:
     ft: np.ndarray
     m: np.ndarray
 
-    def at_wind(self, wind: float) -> "GroupLoadTable":
+    def at_wind(self, wind: float) -> GroupLoadTable:
         """The table at one wind speed [m/s] (linear between tabulated speeds)."""
         w = self.wind
         if not (w[0] - 1e-9 <= wind <= w[-1] + 1e-9):
@@ -143,7 +145,7 @@ class LoadTables:
 
     @classmethod
     def from_frame(cls, df: pd.DataFrame, source: str = "<frame>",
-                   azimuth_convention: str = "flexrotor") -> "LoadTables":
+                   azimuth_convention: str = "flexrotor") -> LoadTables:
         """Tables from a long-format frame (see the module docstring); checks the grid."""
         if azimuth_convention not in CONVENTIONS:
             raise DefinitionError(f"unknown option; choose one of {list(CONVENTIONS)}", source,
@@ -207,7 +209,6 @@ def streamtube_tables(defn, winds, omega: float | Callable[[float], float],
     points at the strip centres). ``n_azimuth`` streamtubes per half give the azimuth grid
     (2 n_azimuth uniform points; 36 -> 5 deg). Slices are interpolated to the points' heights.
     """
-    from .vawt import dms, rotors_from_definition
     if model != "dms":
         raise DefinitionError("only the double-multiple streamtube model ('dms') is available; "
                               "Keinan's modified model is not implemented", None, "model", model)

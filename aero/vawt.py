@@ -16,12 +16,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from turbines.definition.vawt import straight_circular_straight
+from turbines.registry import Registry
 
 from .polars import PolarTable, ReynoldsPolars
 
 NU_AIR = 1.5e-5       # kinematic viscosity [m^2/s]
-__all__ = ["DMSResult", "NU_AIR", "StreamtubeLoads", "VawtRotor", "dms", "rotors_from_definition",
-           "straight_circular_straight"]
+__all__ = [
+    "NU_AIR",
+    "DMSResult",
+    "StreamtubeLoads",
+    "VawtRotor",
+    "dms",
+    "rotors_from_definition",
+    "straight_circular_straight",
+]
 
 
 @dataclass(frozen=True)
@@ -55,7 +63,7 @@ class VawtRotor:
 
     @classmethod
     def from_curve(cls, points, chord, blades, polars, n_slices=40, pitch=0.0,
-                   air_density=1.225) -> "VawtRotor":
+                   air_density=1.225) -> VawtRotor:
         """Slices of a blade given as a curve of (r, z) points [m] (monotonic in z); ``chord``
         [m] constant or one value per curve point."""
         pts = np.asarray(points, float)
@@ -229,6 +237,11 @@ def dms(rotor: VawtRotor, wind: float, omega: float, n_azimuth: int = 36,
                      tsr=float(omega * r_max / wind), torque_psi=torque_psi)
 
 
+#: streamtube models: name -> solver(rotor, wind, omega, n_azimuth) -> DMSResult
+STREAMTUBE_MODELS = Registry("streamtube model")
+STREAMTUBE_MODELS.register("dms", dms, "double-multiple streamtube (Paraschivoiu)")
+
+
 class StreamtubeLoads:
     """Live aerodynamic loads at the markers of one VAWT blade group.
 
@@ -244,8 +257,9 @@ class StreamtubeLoads:
     """
 
     def __init__(self, rotor: VawtRotor, n_azimuth: int = 36, tolerance: float = 0.005,
-                 axis_origin=(0.0, 0.0, 0.0)):
+                 axis_origin=(0.0, 0.0, 0.0), model: str = "dms"):
         self.rotor, self.n_azimuth, self.tolerance = rotor, n_azimuth, tolerance
+        self.solver = STREAMTUBE_MODELS.get(model)
         self.origin = np.asarray(axis_origin, float)
         self.solution: DMSResult | None = None
         self._key = None
@@ -258,7 +272,7 @@ class StreamtubeLoads:
             if abs(wind - w0) <= self.tolerance * max(w0, 1e-9) and \
                     abs(omega - o0) <= self.tolerance * max(o0, 1e-9):
                 return self.solution
-        self.solution = dms(self.rotor, wind, omega, self.n_azimuth)
+        self.solution = self.solver(self.rotor, wind, omega, self.n_azimuth)
         self._key = key
         self.solves += 1
         psi = np.mod(self.solution.psi, 2 * np.pi)

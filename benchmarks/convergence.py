@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference_beam import ReferenceBeam, blade_axis  # noqa: E402
+from reference_beam import ReferenceBeam, blade_axis
 
-from turbines import load_turbine  # noqa: E402
-from turbines.structure.bodies import BodyOptions  # noqa: E402
-from turbines.structure.modal import blade_modes  # noqa: E402
+from turbines import load_turbine
+from turbines.structure.bodies import BodyOptions
+from turbines.structure.modal import blade_modes
 
 
 def row(name, f, ref, seconds):

@@ -14,7 +14,8 @@ Run: python benchmarks/iwt_aero_speed.py [duration_s] [repeats]. Prints a table;
 import sys
 import time
 
-from loads.hawt import SteadyWindCase, build_steady_wind
+from loads.build import build
+from loads.hawt import steady_wind
 from turbines.structure.bodies import BodyOptions
 
 CASES = [("cms (8 modes + 3 static)", "cms", 0.04, 0.1),
@@ -24,9 +25,9 @@ CASES = [("cms (8 modes + 3 static)", "cms", 0.04, 0.1),
 
 
 def run(blade, h, out_dt, duration, aero=True):
-    case = SteadyWindCase(wind_speed=11.0, rotor_speed_rpm=10.0, blade=BodyOptions(model=blade),
+    case = steady_wind(wind_speed=11.0, rotor_speed_rpm=10.0, blade=BodyOptions(model=blade),
                           duration=duration, output_dt=out_dt, h=h)
-    model, coupling = build_steady_wind(case)
+    model, coupling = build(case)
     t0 = time.perf_counter()
     df = model.run(duration, h=h, on_step=coupling if aero else None, output_dt=out_dt,
                    extra_channels=coupling.channels if aero else None)

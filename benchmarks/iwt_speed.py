@@ -8,8 +8,8 @@ import sys
 import time
 
 from turbines import load_turbine
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 
 CASES = [("cms blades (8 modes + 3 static)", BodyOptions(model="cms"), 0.02),
          ("beam blades, 16 elements", BodyOptions(model="beam", n_elements=16), 0.02),

@@ -17,22 +17,22 @@ from pathlib import Path
 
 import pandas as pd
 
-from .cases import LoadCase
+from .config import RunConfig
 from .results import atomic_write_bytes
 from .runner import SUMMARY_FILE, run_case
 
-MAIN_CHANNELS = ("rotorPower", "rotorTorque", "aeroPower", "rotorThrust", "rotorSpeed",
-                 "generatorPower", "shaftTorque")
+#: the channels whose means the batch table holds (aerodynamic and drive torque kept apart)
+MAIN_CHANNELS = ("rotorPower", "aeroTorque", "driveTorque", "aeroPower", "rotorThrust",
+                 "rotorSpeed", "generatorPower")
 
 
 def _run_one(case_dict: dict, out_dir: str) -> dict:
     """Worker: run one case, never raise (errors are returned as the case's summary)."""
-    case = LoadCase(**{**case_dict, "channels": case_dict["channels"] if isinstance(
-        case_dict["channels"], str) else tuple(case_dict["channels"])})
+    case = RunConfig.from_dict(case_dict)
     folder = Path(out_dir) / case.name
     try:
         return run_case(case, folder, progress=False)
-    except BaseException as exc:  # noqa: BLE001 - a batch must survive any failing case
+    except BaseException as exc:
         summary = {"case": case_dict, "status": f"failed: {type(exc).__name__}: {exc}",
                    "traceback": traceback.format_exc()}
         folder.mkdir(parents=True, exist_ok=True)
@@ -52,7 +52,7 @@ def finished(out_dir, name: str) -> dict | None:
     return s if s.get("status") == "completed" else None
 
 
-def run_batch(cases: list[LoadCase], out_dir, workers: int | None = None,
+def run_batch(cases: list[RunConfig], out_dir, workers: int | None = None,
               scheduler: str | None = None, progress=None) -> pd.DataFrame:
     """Run ``cases`` (skipping completed ones) locally on ``workers`` processes, or on the Dask
     scheduler at ``scheduler`` (e.g. ``tcp://10.0.0.5:8786``). Returns the batch table."""
@@ -68,7 +68,7 @@ def run_batch(cases: list[LoadCase], out_dir, workers: int | None = None,
         else:
             todo.append(c)
     if todo:
-        args = [(c.to_dict(), str(out)) for c in todo]
+        args = [(c.as_dict(), str(out)) for c in todo]
         if scheduler:
             from distributed import Client
             with Client(scheduler) as client:
@@ -94,10 +94,13 @@ def batch_table(summaries: list[dict]) -> pd.DataFrame:
     rows = []
     for s in summaries:
         case = s.get("case", {})
-        row = {"case": case.get("name"), "turbine": Path(str(case.get("turbine", ""))).name,
-               "variant": case.get("variant"), "blade_model": case.get("blade_model"),
+        turbine = case.get("turbine") or {}
+        row = {"case": case.get("name"), "turbine": Path(str(turbine.get("name", ""))).name,
+               "variant": turbine.get("variant"),
+               "blade_model": ((case.get("structure") or {}).get("blade") or {}).get("model"),
                "wind_m_s": (case.get("wind") or {}).get("speed_m_s"),
-               "procedure": case.get("procedure"), "status": s.get("status"),
+               "procedure": (case.get("procedure") or {}).get("kind"),
+               "status": s.get("status"),
                "skipped": bool(s.get("skipped", False)), "wall_time_s": s.get("wall_time_s"),
                "simulated_s": s.get("simulated_s")}
         for ch in MAIN_CHANNELS:

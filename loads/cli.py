@@ -9,8 +9,38 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
+from aero.bem import HIGH_INDUCTION, BEMOptions
+from aero.operating import operating_curve
+from aero.tables import read_load_tables, streamtube_tables
+from aero.vawt import STREAMTUBE_MODELS, dms, rotors_from_definition
 from turbines import DefinitionError, list_turbines, load_turbine
+from turbines.structure.bodies import BODY_MODELS, BodyOptions
+from turbines.structure.hawt import TurbineOptions
+from turbines.structure.modal import blade_modes, campbell, tower_modes, turbine_modes
+from turbines.structure.vawt import rotor_mass_properties
+
+from .batch import run_batch
+from .build import torque_case
+from .cases import load_cases
+from .config import AeroConfig, DriveConfig, ProcedureConfig, RunConfig, TurbineRef, WindConfig
+from .plots import campbell_plot, power_curve_plot, speed_torque_plot, torque_azimuth_plot
+from .procedures import compare_cases
+from .results import atomic_write_bytes, write_frame
+from .runner import run_case
+
+
+def package_version() -> str:
+    """The installed distribution's version (``flexrotor --version``)."""
+    try:
+        return version("flexrotor")
+    except PackageNotFoundError:       # running from a source tree that is not installed
+        return "0+unknown"
 
 
 def _info(args) -> int:
@@ -23,7 +53,6 @@ def _info(args) -> int:
     summary = defn.summary()
     masses = None
     if getattr(defn, "has_structure", False):
-        from turbines.structure.vawt import rotor_mass_properties
         masses = rotor_mass_properties(defn)
     if args.json:
         if masses is not None:
@@ -38,7 +67,6 @@ def _info(args) -> int:
             value = f"{value:,.6g}"
         print(f"{key:32s} {value} {unit}".rstrip())
     if masses is not None:
-        import pandas as pd
         print(f"\nmass properties [kg, m, kg m^2] ({masses.attrs['frames']}):")
         with pd.option_context("display.width", 160, "display.float_format", "{:.4g}".format):
             print(masses.to_string())
@@ -46,8 +74,6 @@ def _info(args) -> int:
 
 
 def _modal(args) -> int:
-    from turbines.structure.bodies import BodyOptions
-    from turbines.structure.modal import blade_modes, tower_modes
     defn = load_turbine(args.turbine, args.variant)
     if args.component == "blade":
         opts = BodyOptions(model=args.blade_model, n_elements=args.elements, n_modes=args.modes)
@@ -56,7 +82,6 @@ def _modal(args) -> int:
         opts = BodyOptions(model=args.tower_model, n_elements=args.elements, n_modes=args.modes)
         modes = tower_modes(defn, opts, n_modes=args.n)
     else:
-        from turbines.structure.modal import turbine_modes
         modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n)
     result = {"turbine": defn.name, "variant": defn.variant, "component": args.component,
               "model": args.tower_model if args.component == "tower" else args.blade_model,
@@ -72,18 +97,11 @@ def _modal(args) -> int:
 
 
 def _turbine_options(args):
-    from turbines.structure.hawt import TurbineOptions
-    from turbines.structure.bodies import BodyOptions
     return TurbineOptions(blade=BodyOptions(model=args.blade_model),
                           tower=BodyOptions(model=args.tower_model))
 
 
 def _campbell(args) -> int:
-    import numpy as np
-    from pathlib import Path
-    from turbines.structure.modal import campbell
-    from .plots import campbell_plot
-    from .results import write_frame
     defn = load_turbine(args.turbine, args.variant)
     rpm = np.arange(0.0, args.rpm_max + 1e-9, args.rpm_step)
     df = campbell(defn, rpm, _turbine_options(args), n_modes=args.n)
@@ -97,7 +115,6 @@ def _campbell(args) -> int:
 
 def _range(text: str, name: str):
     """'3:25:1' -> [3, 4, ..., 25]; '11' -> [11]."""
-    import numpy as np
     try:
         parts = [float(p) for p in text.split(":")]
     except ValueError:
@@ -110,8 +127,6 @@ def _range(text: str, name: str):
 
 
 def _steady_vawt(defn, args) -> int:
-    import numpy as np
-    from aero.vawt import dms, rotors_from_definition
     rotors = rotors_from_definition(defn)
     omega = defn.rotor_speed_rpm * np.pi / 30
     R = defn.max_radius_m
@@ -141,15 +156,12 @@ def _steady_vawt(defn, args) -> int:
 
 
 def _steady(args) -> int:
-    from aero.bem import BEMOptions
-    from aero.operating import operating_curve
     defn = load_turbine(args.turbine, args.variant)
     if defn.kind == "vawt":
         return _steady_vawt(defn, args)
     opts = BEMOptions(high_induction=args.high_induction)
     points, summary = operating_curve(defn, _range(args.wind, "--wind"), options=opts)
     if args.plot:
-        from .plots import power_curve_plot
         power_curve_plot(points, args.plot, title=f"{defn.name} steady operating curve")
     if args.json:
         print(json.dumps({"points": points, "summary": summary}, indent=2))
@@ -186,7 +198,6 @@ def _omega_law(defn, args):
 
 
 def _tables(args) -> int:
-    from aero.tables import streamtube_tables
     defn = _vawt(args.turbine, args.variant)
     tabs = streamtube_tables(defn, _range(args.wind, "--wind"), _omega_law(defn, args),
                              n_azimuth=args.azimuth_points // 2)
@@ -198,11 +209,6 @@ def _tables(args) -> int:
 
 
 def _torque(args) -> int:
-    from pathlib import Path
-
-    from aero.tables import read_load_tables
-    from .procedures import compare_blade_models
-    from .results import atomic_write_bytes, write_frame
     defn = _vawt(args.turbine, args.variant)
     tables = None
     if args.table:
@@ -220,13 +226,20 @@ def _torque(args) -> int:
         print("warning: flexible blades under live (quasi-steady) streamtube loads do not reach a "
               "periodic response on the X-Rotor (a torsion limit cycle, docs/xrotor.md); "
               "tabulated loads are the validated path", file=sys.stderr, flush=True)
-    table, results = compare_blade_models(
-        models, (args.variant,), progress=progress, turbine=args.turbine, wind=args.wind,
-        omega=args.omega, loads=args.loads, tables=tables, frame=args.frame, h=args.h,
-        max_revolutions=args.max_revolutions)
+    base = RunConfig(
+        name="torque", turbine=TurbineRef(args.turbine, args.variant),
+        drive=DriveConfig(omega_rad_s=args.omega), wind=WindConfig(speed_m_s=args.wind),
+        aero=AeroConfig(model="tabulated" if args.loads == "tables" else "streamtube",
+                        frame=args.frame, table_convention=args.table_convention),
+        procedure=ProcedureConfig(kind="rigid-vs-flexible", max_revolutions=args.max_revolutions,
+                                  min_revolutions=min(12, args.max_revolutions),
+                                  average_revolutions=min(6, args.max_revolutions)),
+        time_step_s=args.h)
+    cases = [torque_case(base.replace(structure=base.structure.replace(
+        blade=BodyOptions(model=m))), tables=tables) for m in models]
+    table, results = compare_cases(cases, progress=progress)
     rows = [r.summary() for r in results.values()]
     if args.out:
-        from .plots import speed_torque_plot, torque_azimuth_plot
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         write_frame(table, out / "comparison.csv")
@@ -260,8 +273,6 @@ def _torque(args) -> int:
 
 
 def _run(args) -> int:
-    from .cases import load_cases
-    from .runner import run_case
     cases = load_cases(args.case)
     if len(cases) != 1:
         raise SystemExit(f"flexrotor run: {args.case} holds {len(cases)} cases (a sweep); use "
@@ -275,13 +286,10 @@ def _run(args) -> int:
 
 
 def _batch(args) -> int:
-    from .batch import run_batch
-    from .cases import load_cases
     cases = load_cases(args.matrix)
     table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,
                       progress=None if args.quiet else
                       (lambda m: print(m, file=sys.stderr, flush=True)))
-    import pandas as pd
     with pd.option_context("display.width", 160, "display.max_columns", 12):
         print(table[[c for c in ("case", "status", "skipped", "wall_time_s") if c in table]]
               .to_string(index=False))
@@ -290,6 +298,8 @@ def _batch(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flexrotor", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version",
+                        version=f"flexrotor {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     info = sub.add_parser("info", help="headline numbers of a turbine definition")
     info.add_argument("turbine", nargs="?", help="shipped name or definition folder")
@@ -302,7 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     modal.add_argument("turbine", help="shipped name or definition folder")
     modal.add_argument("--component", choices=["blade", "tower", "turbine"], default="blade")
     modal.add_argument("--variant", help="named variant, e.g. reduced-stiffness")
-    modal.add_argument("--blade-model", choices=["beam", "ancf", "cms", "rigid"], default="cms")
+    modal.add_argument("--blade-model", choices=list(BODY_MODELS.names()), default="cms")
     modal.add_argument("--tower-model", choices=["beam", "cms"], default="cms",
                        help="tower model (tower and turbine components)")
     modal.add_argument("--rpm", type=float, default=0.0, help="rotor speed [rpm] (blade)")
@@ -316,10 +326,10 @@ def build_parser() -> argparse.ArgumentParser:
     steady.add_argument("turbine", help="shipped name or definition folder")
     steady.add_argument("--variant")
     steady.add_argument("--wind", default="3:25:1", help="hub-height wind START:STOP:STEP [m/s]")
-    steady.add_argument("--high-induction", choices=["buhl", "glauert", "spera"],
+    steady.add_argument("--high-induction", choices=list(HIGH_INDUCTION.names()),
                         default="buhl")
     steady.add_argument("--tsr", default="2:10:0.25", help="VAWT: tip-speed ratios START:STOP:STEP")
-    steady.add_argument("--model", choices=["dms"], default="dms",
+    steady.add_argument("--model", choices=list(STREAMTUBE_MODELS.names()), default="dms",
                         help="VAWT streamtube model: double-multiple (Keinan's modified model is "
                              "not available yet, docs/aero-vawt.md)")
     steady.add_argument("--json", action="store_true")

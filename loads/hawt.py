@@ -2,17 +2,23 @@
 update (states out of the model, loads into it, as arrays)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pandas as pd
 
-from aero.bem import BEMOptions, RotorGeometry
+from aero.bem import BEMOptions
 from aero.coupling import UnsteadyBEM
-from turbines import load_turbine
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.hawt import TurbineModel
 
+from .config import (
+    AeroConfig,
+    DriveConfig,
+    OutputConfig,
+    RunConfig,
+    StructureConfig,
+    TurbineRef,
+    WindConfig,
+)
 from .wind import WindField
 
 
@@ -64,7 +70,7 @@ class AeroCoupling:
         f, p = self.forces, self.positions
         thrust = float((f @ self.axis).sum())
         torque = float(((np.cross(p - self.hub, f) + self.moments) @ self.axis).sum())
-        out = {"rotorThrust": (thrust, "N"), "rotorTorque": (torque, "N m"),
+        out = {"rotorThrust": (thrust, "N"), "aeroTorque": (torque, "N m"),
                "aeroPower": (torque * model.rotor_speed(), "W"),
                "hubWindSpeed": (self.wind.hub_speed(self.time), "m/s"),
                "stalledFraction": (self.aero.stalled_fraction, "-")}
@@ -79,40 +85,30 @@ class AeroCoupling:
         return out
 
 
-@dataclass(frozen=True)
-class SteadyWindCase:
-    """Steady (uniform or sheared) wind at fixed rotor speed and pitch, any blade model."""
-
-    turbine: str = "iwt-7.5-164"
-    variant: str | None = None
-    wind_speed: float = 11.0
-    shear: float = 0.0
-    wind_direction_deg: float = 0.0       # yaw misalignment: wind direction about the vertical
-    rotor_speed_rpm: float = 10.0
-    pitch_deg: float = 0.0
-    blade: BodyOptions = BodyOptions(model="cms")
-    tower: BodyOptions | None = BodyOptions(model="cms")
-    gravity: bool = True
-    inflow: str = "oye"
-    dynamic_stall: bool = False
-    duration: float = 60.0
-    h: float = 0.02
-    ramp_s: float = 0.0
-    bem: BEMOptions = BEMOptions()
-    output_dt: float | None = None
-    midstep_loads: bool = True
-    station_channel_blades: tuple = (1,)   # blades (from 1) with per-station aero channels
-
-
-def run_steady_wind(case: SteadyWindCase, progress=None) -> pd.DataFrame:
-    """Run the case: the channels of :class:`TurbineModel` plus aerodynamic channels; a
-    step too coarse for stalled flow is reported in ``df.attrs['warnings']``
-    (:func:`stall_warnings`)."""
-    model, coupling = build_steady_wind(case)
-    df = model.run(case.duration, h=case.h, on_step=coupling, output_dt=case.output_dt,
-                   progress=progress, extra_channels=coupling.channels)
-    df.attrs["warnings"] = stall_warnings(df, case.h)
-    return df
+def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
+                wind_speed: float = 11.0, shear: float = 0.0, wind_direction_deg: float = 0.0,
+                rotor_speed_rpm: float = 10.0, pitch_deg: float = 0.0,
+                blade: BodyOptions = BodyOptions(model="cms"),
+                tower: BodyOptions | None = BodyOptions(model="cms"), gravity: bool = True,
+                inflow: str = "oye", dynamic_stall: bool = False, duration: float = 60.0,
+                h: float = 0.02, ramp_s: float = 0.0, bem: BEMOptions = BEMOptions(),
+                output_dt: float | None = None, midstep_loads: bool = True,
+                station_channel_blades: tuple = (1,)) -> RunConfig:
+    """The run configuration of a HAWT in steady (uniform or sheared, optionally yawed) wind
+    at an imposed rotor speed [rpm] and fixed pitch [deg] with live BEM: a keyword shortcut
+    to :class:`~loads.config.RunConfig` (``tower=None``: rigid tower; ``output_dt=None``:
+    every step). Run it with :func:`loads.build.simulate`."""
+    return RunConfig(
+        name="steady-wind", turbine=TurbineRef(turbine, variant),
+        structure=StructureConfig(blade=blade, tower=tower or BodyOptions(model="rigid"),
+                                  gravity=gravity),
+        drive=DriveConfig(mode="imposed", speed_rpm=rotor_speed_rpm, ramp_s=ramp_s,
+                          pitch_deg=pitch_deg),
+        wind=WindConfig(kind="shear" if shear else "uniform", speed_m_s=wind_speed,
+                        shear_exponent=shear, direction_deg=wind_direction_deg),
+        aero=AeroConfig(model="bem", inflow=inflow, dynamic_stall=dynamic_stall, bem=bem,
+                        midstep=midstep_loads, station_channel_blades=station_channel_blades),
+        outputs=OutputConfig(dt_s=output_dt), duration_s=duration, time_step_s=h)
 
 
 #: above this mean share of stalled elements a run counts as stalled (stall_warnings): the IWT
@@ -136,19 +132,3 @@ def stall_warnings(df: pd.DataFrame, h: float) -> list[str]:
                 f"h = {h:g} s: edgewise and torsion peak loads in stall need h <= "
                 f"{STALL_STEP_S:g} s (means are fine; docs/aero-hawt.md)"]
     return []
-
-
-def build_steady_wind(case: SteadyWindCase):
-    """The model and its aerodynamic coupling for ``case`` (not yet run)."""
-    defn = load_turbine(case.turbine, case.variant)
-    model = TurbineModel(defn, TurbineOptions(
-        blade=case.blade, tower=case.tower, gravity=case.gravity, pitch_deg=case.pitch_deg,
-        rotor=RotorMode("imposed", case.rotor_speed_rpm, ramp_s=case.ramp_s)))
-    rotor = RotorGeometry.from_turbine(defn, arcs=model.load_stations.arc)
-    coupling = AeroCoupling(model, UnsteadyBEM(rotor, case.inflow, case.bem,
-                                               dynamic_stall=case.dynamic_stall),
-                            WindField(case.wind_speed, case.shear, defn.layout.hub_height_m,
-                                      direction=np.radians(case.wind_direction_deg)),
-                            midstep=case.midstep_loads,
-                            station_blades=case.station_channel_blades)
-    return model, coupling

@@ -6,8 +6,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
 
 def _save(fig, path) -> Path:
@@ -43,7 +44,6 @@ def campbell_tracks(df):
             for i, r in enumerate(members):
                 name = f"tower {i + 1}" if key == ("tower",) else f"{key[0]} {i + 1} {key[1]}"
                 rows.append((name, rpm, r["fixed_frame_hz"]))
-    import pandas as pd
     return pd.DataFrame(rows, columns=["track", "rpm", "fixed_frame_hz"])
 
 
@@ -95,7 +95,7 @@ def torque_azimuth_plot(curves: dict, path, title: str = "") -> Path:
     fig, ax = plt.subplots(figsize=(7, 4))
     for i, (label, item) in enumerate(curves.items()):
         df, mean = item if isinstance(item, tuple) else (item, None)
-        line, = ax.plot(df["azimuth_d26_deg"], df["rotorTorque"] / 1e3, label=label)
+        line, = ax.plot(df["azimuth_d26_deg"], df["driveTorque"] / 1e3, label=label)
         if mean is not None:
             ax.axhline(mean / 1e3, color=line.get_color(), ls="--", lw=0.8)
     ax.set_xlabel("azimuth (D2.6 convention, wind from 90 deg) [deg]")
@@ -120,7 +120,7 @@ def speed_torque_plot(results: dict, path, title: str = "") -> Path:
             if df is None or df.empty:
                 continue
             kw = {"color": line.get_color()} if line is not None else {}
-            line, = a1.plot(df["time"], df["rotorTorque"] / 1e3, lw=0.8,
+            line, = a1.plot(df["time"], df["driveTorque"] / 1e3, lw=0.8,
                             label=label if k == 0 else None, **kw)
             a2.plot(df["time"], df["rotorSpeed"], lw=0.8, color=line.get_color())
     a1.set_ylabel("rotor torque [kN m]")

@@ -4,8 +4,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .runner import statistics   # mean, std, min, max per channel, with units
-
 __all__ = ["azimuth_bins", "power_curve", "statistics"]
 
 
@@ -36,10 +34,11 @@ def azimuth_bins(df: pd.DataFrame, channels, azimuth: str = "rotorAzimuth",
     return out
 
 
-def power_curve(table: pd.DataFrame, power: str = "rotorPower_mean",
+def power_curve(table: pd.DataFrame, power: str = "aeroPower_mean",
                 wind: str = "wind_m_s", by: str | None = "blade_model") -> pd.DataFrame:
     """Power curve from a batch table of a wind sweep: mean of ``power`` per wind speed (and
-    per ``by``, e.g. blade model), completed cases only."""
+    per ``by``, e.g. blade model), completed cases only. ``aeroPower`` exists for both turbine
+    kinds; ``rotorPower_mean`` is the VAWT drive power, ``generatorPower_mean`` the HAWT's."""
     t = table[table["status"] == "completed"]
     if power not in t.columns:
         raise KeyError(f"no column {power!r} in the batch table; columns: {list(t.columns)}")
@@ -47,3 +46,17 @@ def power_curve(table: pd.DataFrame, power: str = "rotorPower_mean",
     out = t.groupby(keys, dropna=False)[power].mean().reset_index().sort_values(keys)
     out.attrs["units"] = {wind: "m/s", power: "W"}
     return out.reset_index(drop=True)
+
+
+def statistics(df: pd.DataFrame) -> dict:
+    """Mean, std, min, max per numeric channel, with its unit."""
+    units = df.attrs.get("units", {})
+    out = {}
+    for c in df.columns:
+        if c == "time" or not pd.api.types.is_numeric_dtype(df[c]):
+            continue
+        v = df[c].to_numpy(float)
+        out[c] = {"mean": float(np.nanmean(v)), "std": float(np.nanstd(v)),
+                  "min": float(np.nanmin(v)), "max": float(np.nanmax(v)),
+                  "unit": units.get(c, "")}
+    return out

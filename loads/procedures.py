@@ -35,10 +35,9 @@ from turbines import load_turbine
 from turbines.structure.bodies import BodyOptions
 from turbines.structure.vawt import VawtModel, VawtOptions, rotor_mass_properties
 
+from .config import XROTOR_DAMPING
+from .post import azimuth_bins
 from .vawt import make_coupling
-
-#: ADAMS' default modal damping for flexible bodies (1 % below 100 Hz), as D2.6 used ADAMS
-XROTOR_DAMPING = {k: 0.01 for k in ("flap", "edge", "torsion", "axial", "other")}
 
 
 @dataclass(frozen=True)
@@ -319,39 +318,45 @@ def torque_vs_azimuth(df: pd.DataFrame, bin_deg: float = 5.0) -> pd.DataFrame:
     """Mean rotor torque [N m] (and outward and vertical tip displacements [m]) in azimuth bins
     of D2.6's azimuth (``rotorAzimuth_d26``) over the records of ``df``."""
     if df.empty:
-        return pd.DataFrame(columns=["azimuth_d26_deg", "rotorTorque"])
-    from .post import azimuth_bins
-    cols = ["rotorTorque"] + [c for c in df.columns if c.startswith(("tipOutward_", "tipUp_"))]
+        return pd.DataFrame(columns=["azimuth_d26_deg", "driveTorque"])
+    cols = ["driveTorque"] + [c for c in df.columns if c.startswith(("tipOutward_", "tipUp_"))]
     out = azimuth_bins(df, cols, azimuth="rotorAzimuth_d26", bin_deg=bin_deg)
     out = out.rename(columns={"azimuth_deg": "azimuth_d26_deg"}).drop(columns="count")
-    out.attrs["units"] = {"azimuth_d26_deg": "deg", "rotorTorque": "N m",
+    out.attrs["units"] = {"azimuth_d26_deg": "deg", "driveTorque": "N m",
                           **{c: "m" for c in cols[1:]}}
     return out
 
 
 def compare_blade_models(models=("rigid", "cms"), variants=(None,), progress=None,
                          **case_kwargs) -> tuple[pd.DataFrame, dict]:
-    """Run the procedure for each blade model and variant; returns (table, results by label).
+    """Run the procedure for each blade model and variant; returns (table, results by label)
+    as :func:`compare_cases`."""
+    return compare_cases([TorqueCase(blade=m, variant=v, **case_kwargs) for v in variants
+                          for m in models], progress)
+
+
+def compare_cases(cases, progress=None) -> tuple[pd.DataFrame, dict]:
+    """Run the procedure for each :class:`TorqueCase`; returns (table, results by label
+    'model' or 'model (variant)').
 
     The table has one row per run: torque, power, mean speed, ripple, revolutions, mean
     outward (radial) tip displacement of blades upper1 and lower1 over the final free run, and
     the power change against the first row."""
     rows, results = [], {}
-    for variant in variants:
-        for m in models:
-            label = m if variant is None else f"{m} ({variant})"
-            res = imposed_rotation_torque(TorqueCase(blade=m, variant=variant, **case_kwargs),
-                                          progress)
-            results[label] = res
-            s = res.summary()
-            free = res.free
-            rows.append({"model": label, "mean_torque_Nm": s["mean_torque_Nm"],
-                         "power_W": s["power_W"], "mean_speed_rad_s": s["mean_speed_rad_s"],
-                         "speed_ripple_rad_s": s["speed_ripple_rad_s"],
-                         "revolutions": s["revolutions"], "converged": s["converged"],
-                         "periodic": s["periodic"], "tip_out_upper_m": _mean(free, "tipOutward_upper1"),
-                         "tip_out_lower_m": _mean(free, "tipOutward_lower1"),
-                         "wall_time_s": s["wall_time_s"]})
+    for case in cases:
+        m = case.blade
+        label = m if case.variant is None else f"{m} ({case.variant})"
+        res = imposed_rotation_torque(case, progress)
+        results[label] = res
+        s = res.summary()
+        free = res.free
+        rows.append({"model": label, "mean_torque_Nm": s["mean_torque_Nm"],
+                     "power_W": s["power_W"], "mean_speed_rad_s": s["mean_speed_rad_s"],
+                     "speed_ripple_rad_s": s["speed_ripple_rad_s"],
+                     "revolutions": s["revolutions"], "converged": s["converged"],
+                     "periodic": s["periodic"], "tip_out_upper_m": _mean(free, "tipOutward_upper1"),
+                     "tip_out_lower_m": _mean(free, "tipOutward_lower1"),
+                     "wall_time_s": s["wall_time_s"]})
     df = pd.DataFrame(rows)
     df["power_change_pct"] = 100 * (df["power_W"] / df["power_W"].iloc[0] - 1)
     df.attrs["units"] = {"mean_torque_Nm": "N m", "power_W": "W", "mean_speed_rad_s": "rad/s",

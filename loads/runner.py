@@ -10,42 +10,22 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
+from aero.tables import read_load_tables
 from turbines import load_turbine
-from turbines.structure.bodies import BodyOptions
+from turbines.errors import DefinitionError
 
-from .cases import LoadCase
+from .build import build, torque_case
+from .config import RunConfig, default_time_step
+from .hawt import stall_warnings
+from .post import statistics
+from .procedures import compare_cases, imposed_rotation_torque
 from .results import atomic_write_bytes
 
 CHANNELS_FILE, SUMMARY_FILE = "channels.parquet", "summary.json"
-
-
-def _series(path, column):
-    df = pd.read_csv(path, comment="#")
-    for c in ("time_s", column):
-        if c not in df.columns:
-            from turbines.errors import DefinitionError
-            raise DefinitionError("missing required column", path, c)
-    return df["time_s"].to_numpy(float), df[column].to_numpy(float)
-
-
-def _wind_speed_of(case: LoadCase):
-    """Hub wind speed [m/s] as a function of time [s]."""
-    w = case.wind
-    if w["kind"] == "file":
-        t, v = _series(w["file"], "speed_m_s")
-        return lambda x: float(np.interp(x, t, v))
-    if w["kind"] == "step":
-        return lambda x: w["to_m_s"] if x >= w["time_s"] else w["speed_m_s"]
-    return lambda x: w["speed_m_s"]
-
-
-def _torque_law(r):
-    """Generator / resistant torque [N m]: constant, or torque_nm + k omega^2."""
-    q0, k = r["torque_nm"], r.get("torque_k_nm_s2", 0.0)
-    return q0 if k == 0 else (lambda w: q0 + k * w * w)
 
 
 def _progress_bar(label):
@@ -62,78 +42,8 @@ def _progress_bar(label):
     return show
 
 
-def build_hawt(case: LoadCase, defn):
-    from aero.bem import BEMOptions, RotorGeometry
-    from aero.coupling import UnsteadyBEM
-    from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
-    from .hawt import AeroCoupling
-    from .wind import WindField
-    r = case.rotor
-    speed = r.get("speed_rpm", defn.operation.rated_rotor_speed_rpm)
-    pitch = case.pitch_deg
-    if isinstance(pitch, str):
-        t, p = _series(pitch, "pitch_deg")
-        pitch = lambda x: float(np.interp(x, t, p))  # noqa: E731
-    model = TurbineModel(defn, TurbineOptions(
-        blade=BodyOptions(model=case.blade_model),
-        tower=None if case.tower_model == "rigid" else BodyOptions(model=case.tower_model),
-        gravity=case.gravity, pitch_deg=pitch,
-        rotor=RotorMode(case.rotor["mode"], speed, ramp_s=r["ramp_s"],
-                        generator_torque=_torque_law(r))))
-    if case.aero["model"] == "none":
-        return model, None, None
-    w = case.wind
-    series = _series(w["file"], "speed_m_s") if w["kind"] == "file" else None
-    wind = WindField(series[1][0] if series else w["speed_m_s"], w.get("exponent", 0.0),
-                     defn.layout.hub_height_m, w.get("time_s"), w.get("to_m_s"), series,
-                     direction=np.radians(w["direction_deg"]))
-    rotor = RotorGeometry.from_turbine(defn, arcs=model.load_stations.arc)
-    inflow = "oye" if case.aero["inflow"] == "oye" else "quasi-steady"
-    coupling = AeroCoupling(model, UnsteadyBEM(rotor, inflow, BEMOptions(),
-                                               dynamic_stall=case.aero["dynamic_stall"]), wind)
-    return model, coupling, coupling.channels
-
-
-def build_vawt(case: LoadCase, defn):
-    from turbines.structure.vawt import VawtModel, VawtOptions
-    from .vawt import make_coupling
-    r = case.rotor
-    omega = r.get("speed_rpm", defn.rotor_speed_rpm) * np.pi / 30
-    mode = r["mode"]
-    model = VawtModel(defn, VawtOptions(
-        blade=BodyOptions(model=case.blade_model), omega_rad_s=0.0 if mode == "parked" else omega,
-        imposed=mode != "free", ramp_s=r["ramp_s"] if mode == "imposed" else 0.0,
-        resistant_torque_nm=r["torque_nm"], resistant_torque_k=r.get("torque_k_nm_s2", 0.0),
-        gravity=case.gravity))
-    a = case.aero
-    if a["model"] == "none":
-        return model, None, None
-    wind = _wind_speed_of(case)
-    tables = None
-    if a["model"] == "tabulated":
-        tables = _tables(case, defn, model, omega)
-    coupling = make_coupling(model, "tables" if a["model"] == "tabulated" else "streamtube",
-                             wind, tables, a["frame"], case.time_step_s)
-    return model, coupling, None
-
-
-def _tables(case, defn, model, omega):
-    from aero.tables import read_load_tables, streamtube_tables
-    if "table" in case.aero:
-        return read_load_tables(case.aero["table"], case.aero["table_convention"])
-    w = case.wind
-    if w["kind"] == "file":
-        v = _series(w["file"], "speed_m_s")[1]
-        winds = np.unique(np.round(np.linspace(v.min(), v.max(), 5), 6))
-    elif w["kind"] == "step":
-        winds = np.unique([w["speed_m_s"], w["to_m_s"]])
-    else:
-        winds = [w["speed_m_s"]]
-    return streamtube_tables(defn, winds, omega, points={i.group: len(i.arc) for i in model.info})
-
-
 def _select(df: pd.DataFrame, channels):
-    if channels == "all":
+    if not channels:
         return df
     keep = list(dict.fromkeys([c for c in ("blade_model", "phase") if c in channels]
                               + ["time"] + [c for c in channels if c != "time"]))
@@ -146,8 +56,6 @@ def _select(df: pd.DataFrame, channels):
 def write_channels(df: pd.DataFrame, path: Path, meta: dict | None = None) -> Path:
     """Parquet with ``units`` (JSON: channel -> unit) and ``status`` in the file metadata,
     written atomically. Read back with :func:`read_channels` (or plain ``pd.read_parquet``)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
     table = pa.Table.from_pandas(df.reset_index(drop=True), preserve_index=False)
     md = dict(table.schema.metadata or {})
     md[b"flexrotor.units"] = json.dumps(df.attrs.get("units", {})).encode()
@@ -162,7 +70,6 @@ def write_channels(df: pd.DataFrame, path: Path, meta: dict | None = None) -> Pa
 
 def read_channels(path) -> pd.DataFrame:
     """Channels written by :func:`write_channels`, with ``attrs['units']`` and ``['status']``."""
-    import pyarrow.parquet as pq
     table = pq.read_table(path)
     md = table.schema.metadata or {}
     df = table.to_pandas()
@@ -171,50 +78,35 @@ def read_channels(path) -> pd.DataFrame:
     return df
 
 
-def statistics(df: pd.DataFrame) -> dict:
-    """Mean, std, min, max per numeric channel, with its unit."""
-    units = df.attrs.get("units", {})
-    out = {}
-    for c in df.columns:
-        if c == "time" or not pd.api.types.is_numeric_dtype(df[c]):
-            continue
-        v = df[c].to_numpy(float)
-        out[c] = {"mean": float(np.nanmean(v)), "std": float(np.nanstd(v)),
-                  "min": float(np.nanmin(v)), "max": float(np.nanmax(v)),
-                  "unit": units.get(c, "")}
-    return out
-
-
-def run_case(case: LoadCase, out_dir, progress: bool = True) -> dict:
+def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
     """Run ``case`` and write ``channels.parquet`` and ``summary.json`` into ``out_dir``;
     returns the summary. Requested channels are checked against the model's before the run."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    defn = load_turbine(case.turbine, case.variant)
-    summary = {"case": case.to_dict(), "status": "running"}
+    defn = load_turbine(case.turbine.name, case.turbine.variant)
+    summary = {"case": case.as_dict(), "status": "running"}
     procedure = {}
-    if case.procedure == "simulate":
-        build = build_vawt if defn.kind == "vawt" else build_hawt
-        model, coupling, extra = build(case, defn)
-        if case.channels != "all":
+    if case.procedure.kind == "simulate":
+        model, coupling = build(case, defn)
+        extra = getattr(coupling, "channels", None)
+        if case.outputs.channels:
             known = set(model.channels(0.0))
             if extra is not None:          # aerodynamic channels exist once loads were computed
                 coupling(model, 0.0)
                 known |= set(extra(model))
-            missing = [c for c in case.channels if c not in known]
+            missing = [c for c in case.outputs.channels if c not in known]
             if missing:
-                from turbines.errors import DefinitionError
                 raise DefinitionError(f"unknown channel; the model has {len(known)} channels "
-                                      f"(e.g. {sorted(known)[:6]})", case.name, "channels",
-                                      missing[0])
+                                      f"(e.g. {sorted(known)[:6]})", case.name,
+                                      "outputs.channels", missing[0])
+        h = case.time_step_s or default_time_step(case, defn.kind)
         bar = _progress_bar(case.name) if progress else None
-        df = model.run(case.duration_s, h=case.time_step_s, on_step=coupling,
-                       output_dt=case.output_dt_s, progress=bar, extra_channels=extra)
+        df = model.run(case.duration_s, h=h, on_step=coupling, output_dt=case.outputs.dt_s,
+                       progress=bar, extra_channels=extra)
         status = df.attrs["status"]
-        from .hawt import stall_warnings
-        warnings = stall_warnings(df, case.time_step_s)
-        df = _select(df, case.channels)
+        warnings = stall_warnings(df, h)
+        df = _select(df, case.outputs.channels)
     else:
         df, status, procedure = _run_procedure(case, progress)
         warnings = []
@@ -226,32 +118,19 @@ def run_case(case: LoadCase, out_dir, progress: bool = True) -> dict:
     return summary
 
 
-def _run_procedure(case: LoadCase, progress: bool):
-    from .procedures import TorqueCase, compare_blade_models, imposed_rotation_torque
-    r = case.rotor
-    defn = load_turbine(case.turbine, case.variant)
-    omega = r.get("speed_rpm", defn.rotor_speed_rpm) * np.pi / 30
-    if case.wind["kind"] != "uniform":
-        from turbines.errors import DefinitionError
-        raise DefinitionError("the torque procedures run in steady uniform wind", case.name,
-                              "wind.kind", case.wind["kind"])
+def _run_procedure(case: RunConfig, progress: bool):
     tables = None
-    if case.aero["model"] == "tabulated" and "table" in case.aero:
-        from aero.tables import read_load_tables
-        tables = read_load_tables(case.aero["table"], case.aero["table_convention"])
-    kw = dict(turbine=case.turbine, wind=case.wind["speed_m_s"], omega=omega,
-              loads="tables" if case.aero["model"] == "tabulated" else "streamtube",
-              tables=tables, frame=case.aero["frame"], gravity=case.gravity,
-              output_dt=case.output_dt_s)
+    if case.aero.model == "tabulated" and case.aero.table is not None:
+        tables = read_load_tables(case.aero.table, case.aero.table_convention)
     say = (lambda m: print(m, file=sys.stderr, flush=True)) if progress else None
-    if case.procedure == "imposed-rotation-torque":
-        res = imposed_rotation_torque(TorqueCase(blade=case.blade_model, variant=case.variant,
-                                                 **kw), say)
-        results = {case.blade_model: res}
+    blade = case.structure.blade.model
+    if case.procedure.kind == "imposed-rotation-torque":
+        res = imposed_rotation_torque(torque_case(case, tables=tables), say)
+        results = {blade: res}
         table = None
     else:
-        models = ("rigid", case.blade_model) if case.blade_model != "rigid" else ("rigid",)
-        table, results = compare_blade_models(models, (case.variant,), say, **kw)
+        models = tuple(dict.fromkeys((*case.procedure.compare_models, blade)))
+        table, results = compare_cases([torque_case(case, m, tables) for m in models], say)
     frames = []
     for label, res in results.items():
         for phase, d in (("imposed", res.imposed), ("free", res.free)):
@@ -267,6 +146,6 @@ def _run_procedure(case: LoadCase, progress: bool):
     proc = {"results": [r.summary() for r in results.values()]}
     if table is not None:
         proc["comparison"] = table.to_dict("records")
-    if case.channels != "all":
-        df = _select(df, ["blade_model", "phase"] + list(case.channels))
+    if case.outputs.channels:
+        df = _select(df, ["blade_model", "phase", *case.outputs.channels])
     return df, status, proc

@@ -14,7 +14,7 @@ Two load sources share one interface (``coupling(model, t)`` as the model's ``on
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -119,11 +119,11 @@ class StreamtubeCoupling:
     """
 
     def __init__(self, model: VawtModel, wind, n_slices: int = 40, n_azimuth: int = 36,
-                 tolerance: float = 0.005, midstep: bool = True):
+                 tolerance: float = 0.005, midstep: bool = True, streamtube_model: str = "dms"):
         self.model, self.midstep = model, midstep
         self.wind = _wind_of(wind)
         rotors = rotors_from_definition(model.defn, n_slices)
-        self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance)
+        self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance, model=streamtube_model)
                       for g, r in zip(model.defn.groups, rotors)}
         self.forces = self.moments = None
 

@@ -7,12 +7,12 @@ import sys
 
 import numpy as np
 import pytest
-
 from conftest import REPO
 from reference_beam import blade_axis
+
 from turbines.definition import frames
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.modal import turbine_modes
 
 G = 9.81
@@ -158,7 +158,7 @@ def test_imposed_speed_gravity_torque(iwt):
     hand = m_blade * G * (iwt.blade.first_mass_moment_kgm / m_blade) * np.cos(np.radians(5.0))
     mx = rev["bladeRootBending_Mx_1"].to_numpy()
     assert harmonic(mx, 1) == pytest.approx(hand, rel=0.03)
-    q = rev["shaftTorque"].to_numpy()
+    q = rev["driveTorque"].to_numpy()
     assert abs(q.mean()) < 0.01 * hand
     assert harmonic(q, 1) < 0.02 * hand
 
@@ -223,7 +223,7 @@ def test_shaft_torque_from_driving_loads(iwt):
         m.apply_blade_loads(forces)
         m._expected = torque
     df = model.run(2.0, h=0.01, on_step=drive, output_dt=0.1)
-    assert df["shaftTorque"].iloc[-1] == pytest.approx(model._expected, rel=1e-3)
+    assert df["driveTorque"].iloc[-1] == pytest.approx(model._expected, rel=1e-3)
     assert df["generatorPower"].iloc[-1] == pytest.approx(model._expected * 6 * np.pi / 30,
                                                           rel=1e-3)
     assert df["bladeRootBending_Mx_1"].iloc[-1] > 0       # in-plane moment drives the rotor

@@ -5,12 +5,20 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import REPO
 
-from aero.bem import (PARKED_SPEED_RATIO, BEMOptions, Elements, RotorGeometry, buhl_induction,
-                      glauert_induction, solve, spera_induction)
+from aero.bem import (
+    PARKED_SPEED_RATIO,
+    BEMOptions,
+    Elements,
+    RotorGeometry,
+    buhl_induction,
+    glauert_induction,
+    solve,
+    spera_induction,
+)
 from aero.operating import operating_curve
 from aero.polars import GRID_DEG, PolarTable, StationPolars, read_aerodyn, read_polar_csv, viterna
-from conftest import REPO
 from turbines.definition import frames
 
 IDEAL = BEMOptions(tip_loss=False, hub_loss=False, drag_in_induction=False, n_azimuth=1)

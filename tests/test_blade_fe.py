@@ -3,12 +3,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-
 from reference_beam import ReferenceBeam, blade_axis, labelled
+
 from turbines.definition import frames
 from turbines.structure.beamfe import BeamFE, SectionTable, blade_fe, tower_fe
 from turbines.structure.reduction import blade_families, number_labels
-
 
 
 def uniform_table(L, ei_x=1.0, ei_y=1.0, m=1.0, ga=1e12, j=1e-6):

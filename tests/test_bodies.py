@@ -3,13 +3,13 @@ IWT-7.5-164 report."""
 import exudyn as exu
 import numpy as np
 import pytest
-
 from reference_beam import ReferenceBeam, blade_axis
+
 from turbines.definition import frames
 from turbines.structure.beamfe import blade_fe
 from turbines.structure.bodies import BodyOptions, add_blade, blade_stations
 from turbines.structure.mass import blade_rigid_properties, rna_rigid_body
-from turbines.structure.modal import (blade_modes, free_decay, tower_modes)
+from turbines.structure.modal import blade_modes, free_decay, tower_modes
 
 
 def reference(blade, n=8, omega=0.0, layout=None):

@@ -10,10 +10,11 @@ import yaml
 from loads.cases import load_cases
 from turbines.errors import DefinitionError
 
-XR = {"name": "xr", "turbine": "xrotor", "blade_model": "rigid",
-      "wind": {"kind": "uniform", "speed_m_s": 12.5}, "rotor": {"mode": "imposed",
-                                                               "omega_rad_s": 0.83},
-      "duration_s": 2.0, "time_step_s": 0.04, "output_dt_s": 0.2, "aero": {"model": "tabulated"}}
+XR = {"name": "xr", "turbine": {"name": "xrotor"}, "structure": {"blade": {"model": "rigid"}},
+      "wind": {"kind": "uniform", "speed_m_s": 12.5},
+      "drive": {"mode": "imposed", "omega_rad_s": 0.83},
+      "duration_s": 2.0, "time_step_s": 0.04, "outputs": {"dt_s": 0.2},
+      "aero": {"model": "tabulated"}}
 
 
 def _write(tmp_path, data, name="case.yaml"):
@@ -29,10 +30,15 @@ def _write(tmp_path, data, name="case.yaml"):
     ({"aero": {"model": "tabulated", "table": "nope.csv"}}, "aero.table"),   # missing file
     ({"aero": {"model": "bem"}}, "aero.model"),                  # BEM on a VAWT
     ({"wind": {"kind": "gust", "speed_m_s": 3.0}}, "wind.kind"),  # unknown option
-    ({"rotor": {"mode": "imposed", "speed_rpm": 7.9, "omega_rad_s": 0.83}}, "rotor.omega_rad_s"),
-    ({"sweep": {"wind_speed_m_s": 12.0}}, "sweep.wind_speed_m_s"),
-    ({"channels": "some"}, "channels"),
-    ({"gravity": "yes"}, "gravity"),
+    ({"drive": {"mode": "imposed", "speed_rpm": 7.9, "omega_rad_s": 0.83}}, "drive.omega_rad_s"),
+    ({"sweep": {"wind.speed_m_s": 12.0}}, "sweep.wind.speed_m_s"),
+    ({"sweep": {"wind.sped": [12.0]}}, "sweep.wind.sped"),     # not a field of the tree
+    ({"outputs": {"channels": "some"}}, "outputs.channels"),
+    ({"structure": {"blade": {"model": "cms", "n_modes": 0}}}, "structure.blade.n_modes"),
+    ({"structure": {"blade": {"damping": {"flap": 1.5}}}}, "structure.blade.damping.flap"),
+    ({"aero": {"model": "streamtube", "bem": {"high_induction": "x"}}}, "aero.bem.high_induction"),
+    ({"drive": {"controller": "rosco"}}, "drive.controller"),   # none registered yet
+    ({"structure": {"gravity": "yes"}}, "structure.gravity"),
     ({"aero": {"model": "tabulated", "dynamic_stall": True}}, "aero.dynamic_stall"),  # not BEM
     ({"aero": {"model": "tabulated", "dynamic_stall": "on"}}, "aero.dynamic_stall"),
     ({"wind": {"kind": "uniform", "speed_m_s": 12.5, "direction_deg": 10.0}},
@@ -46,12 +52,13 @@ def test_malformed_case_fails_before_simulation_naming_the_field(tmp_path, chang
 
 
 def test_sweep_expands_into_named_cases(tmp_path):
-    cases = load_cases(_write(tmp_path, {**XR, "sweep": {"wind_speed_m_s": [10.0, 12.5],
-                                                          "blade_model": ["rigid", "cms"]}}))
+    cases = load_cases(_write(tmp_path, {**XR, "sweep": {"wind.speed_m_s": [10.0, 12.5],
+                                                          "structure.blade.model": ["rigid",
+                                                                                    "cms"]}}))
     assert [c.name for c in cases] == ["xr_wind-10.0_blade-rigid", "xr_wind-10.0_blade-cms",
                                        "xr_wind-12.5_blade-rigid", "xr_wind-12.5_blade-cms"]
-    assert cases[3].wind["speed_m_s"] == 12.5 and cases[3].blade_model == "cms"
-    assert cases[0].rotor["speed_rpm"] == pytest.approx(0.83 * 30 / np.pi)
+    assert cases[3].wind.speed_m_s == 12.5 and cases[3].structure.blade.model == "cms"
+    assert cases[0].drive.speed(0.0) == pytest.approx(0.83)
 
 
 def test_run_writes_parquet_with_units_and_summary(tmp_path):
@@ -73,15 +80,16 @@ def test_run_writes_parquet_with_units_and_summary(tmp_path):
     assert df["rotorSpeed"].iloc[-1] == pytest.approx(0.83)
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert s["status"] == "completed"
-    st = s["channels"]["rotorTorque"]
-    assert st["mean"] == pytest.approx(df["rotorTorque"].mean())
-    assert st["max"] == pytest.approx(df["rotorTorque"].max()) and st["unit"] == "N m"
+    st = s["channels"]["driveTorque"]
+    assert st["mean"] == pytest.approx(df["driveTorque"].mean())
+    assert st["max"] == pytest.approx(df["driveTorque"].max()) and st["unit"] == "N m"
 
 
 def test_requested_unknown_channel_is_refused_before_the_run(tmp_path):
     from loads.cases import load_cases
     from loads.runner import run_case
-    case = load_cases(_write(tmp_path, {**XR, "channels": ["rotorSpeed", "rotorSped"]}))[0]
+    case = load_cases(_write(tmp_path, {**XR, "outputs": {"channels": ["rotorSpeed",
+                                                                      "rotorSped"]}}))[0]
     with pytest.raises(DefinitionError, match="rotorSped"):
         run_case(case, tmp_path / "out", progress=False)
     assert not (tmp_path / "out" / "channels.parquet").exists()
@@ -89,13 +97,12 @@ def test_requested_unknown_channel_is_refused_before_the_run(tmp_path):
 
 def _matrix(tmp_path, diverge=True):
     base = {**XR, "name": "b", "aero": {"model": "none"}, "duration_s": 3.0,
-            "rotor": {"mode": "free", "omega_rad_s": 0.83, "torque_nm": 0.0}}
-    sweep = {"rotor_speed_rpm": [7.926, 8.5]}
+            "drive": {"mode": "free", "torque_nm": 0.0}}
+    sweep = {"drive.speed_rpm": [7.926, 8.5]}
     p = _write(tmp_path, {**base, "sweep": sweep}, "matrix.yaml")
     cases = load_cases(p)
     if diverge:   # the second case: driven by an absurd torque, it runs away and diverges
-        from dataclasses import replace
-        cases[1] = replace(cases[1], rotor={**cases[1].rotor, "torque_nm": -5.0e11})
+        cases[1] = cases[1].replace(drive=cases[1].drive.replace(torque_nm=-5.0e11))
     return cases
 
 
@@ -118,9 +125,11 @@ def test_batch_survives_a_diverging_case_and_skips_finished_ones(tmp_path):
 
 def test_batch_records_a_case_that_raises(tmp_path):
     from dataclasses import replace
+
     from loads.batch import run_batch
     cases = _matrix(tmp_path, diverge=False)
-    cases[0] = replace(cases[0], turbine=str(tmp_path / "no-such-turbine"))
+    cases[0] = replace(cases[0], turbine=cases[0].turbine.replace(
+        name=str(tmp_path / "no-such-turbine")))
     table = run_batch(cases, tmp_path / "out", workers=1)
     assert table.iloc[0]["status"].startswith("failed: DefinitionError")
     assert table.iloc[1]["status"] == "completed"
@@ -135,14 +144,14 @@ def test_batch_on_a_dask_local_cluster_matches_the_local_pool(tmp_path):
     distributed = pytest.importorskip("distributed")
     from loads.batch import run_batch
     cases = load_cases(_write(tmp_path, {**XR, "name": "d", "sweep": {
-        "wind_speed_m_s": [10.0, 12.5], "rotor_speed_rpm": [7.5, 7.926]}}, "m.yaml"))
+        "wind.speed_m_s": [10.0, 12.5], "drive.speed_rpm": [7.5, 7.926]}}, "m.yaml"))
     assert len(cases) == 4
     local = run_batch(cases, tmp_path / "local", workers=2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         remote = run_batch(cases, tmp_path / "dask", scheduler=cluster.scheduler_address)
     assert (remote["status"] == "completed").all()
-    for col in ("rotorTorque_mean", "rotorPower_mean"):
+    for col in ("driveTorque_mean", "rotorPower_mean"):
         np.testing.assert_allclose(remote[col], local[col], rtol=1e-12)
     for c in cases:
         a = pd.read_parquet(tmp_path / "local" / c.name / "channels.parquet")
@@ -175,7 +184,7 @@ def test_power_curve_from_a_batch_table(tmp_path):
                           "blade_model": ["rigid", "rigid", "cms", "cms", "cms"],
                           "status": ["completed"] * 4 + ["diverged at t = 1 s"],
                           "rotorPower_mean": [2.0, 1.0, 0.9, 1.8, 9.9]})
-    pc = power_curve(table)
+    pc = power_curve(table, "rotorPower_mean")
     assert list(pc["wind_m_s"]) == [10.0, 10.0, 12.0, 12.0]        # the diverged case is out
     assert pc.set_index(["wind_m_s", "blade_model"]).loc[(12.0, "cms"), "rotorPower_mean"] == 1.8
     png = sweep_power_plot(pc, tmp_path / "pc.png")
@@ -216,16 +225,18 @@ def test_free_rotor_with_a_quadratic_torque_law(tmp_path):
     from turbines.structure.vawt import rotor_mass_properties
     J = rotor_mass_properties(load_turbine("xrotor")).loc["rotor", "Izz_kgm2"]
     k = 3.0e8
-    case = load_cases(_write(tmp_path, {**XR, "aero": {"model": "none"}, "gravity": False,
+    case = load_cases(_write(tmp_path, {**XR, "aero": {"model": "none"},
+                                        "structure": {"blade": {"model": "rigid"},
+                                                      "gravity": False},
                                         "duration_s": 3.0, "time_step_s": 0.005,
-                                        "output_dt_s": 0.1,
-                                        "rotor": {"mode": "free", "omega_rad_s": 0.83,
+                                        "outputs": {"dt_s": 0.1},
+                                        "drive": {"mode": "free", "omega_rad_s": 0.83,
                                                   "torque_k_nm_s2": k}}))[0]
     run_case(case, tmp_path / "out", progress=False)
     df = read_channels(tmp_path / "out" / "channels.parquet")
     t = df["time"].to_numpy()
     np.testing.assert_allclose(df["rotorSpeed"], 0.83 / (1 + k * 0.83 * t / J), rtol=5e-3)
-    np.testing.assert_allclose(df["rotorTorque"], k * df["rotorSpeed"] ** 2, rtol=2e-2)
+    np.testing.assert_allclose(df["driveTorque"], k * df["rotorSpeed"] ** 2, rtol=2e-2)
 
 
 def test_hawt_run_channel_units_as_documented(tmp_path):
@@ -235,10 +246,11 @@ def test_hawt_run_channel_units_as_documented(tmp_path):
     from turbines.structure.hawt import CHANNEL_UNITS
     (tmp_path / "pitch.csv").write_text("time_s,pitch_deg\n0.0,0.0\n1.0,2.0\n")
     case = load_cases(_write(tmp_path, {
-        "name": "iwt", "turbine": "iwt-7.5-164", "blade_model": "rigid", "tower_model": "rigid",
-        "wind": {"kind": "step", "speed_m_s": 10.0, "time_s": 0.5, "to_m_s": 12.0},
-        "rotor": {"mode": "imposed", "speed_rpm": 10.0}, "duration_s": 1.0,
-        "pitch_deg": "pitch.csv", "aero": {"model": "bem", "inflow": "quasi-steady"}}))[0]
+        "name": "iwt", "turbine": "iwt-7.5-164",
+        "structure": {"blade": {"model": "rigid"}, "tower": {"model": "rigid"}},
+        "wind": {"kind": "step", "speed_m_s": 10.0, "step_time_s": 0.5, "step_to_m_s": 12.0},
+        "drive": {"mode": "imposed", "speed_rpm": 10.0, "pitch_file": "pitch.csv"},
+        "duration_s": 1.0, "aero": {"model": "bem", "inflow": "quasi-steady"}}))[0]
     run_case(case, tmp_path / "out", progress=False)
     df = read_channels(tmp_path / "out" / "channels.parquet")
     for ch, unit in CHANNEL_UNITS.items():
@@ -260,14 +272,14 @@ def test_hawt_run_channel_units_as_documented(tmp_path):
 def test_hawt_case_file_switches_dynamic_stall_on(tmp_path):
     """``aero.dynamic_stall: true`` reaches the BEM coupling (Oye stall tables built), and
     the default is attached-flow BEM."""
-    from loads.runner import build_hawt
-    from turbines import load_turbine
-    base = {"turbine": "iwt-7.5-164", "blade_model": "rigid", "tower_model": "rigid",
+    from loads.build import build
+    base = {"turbine": "iwt-7.5-164",
+            "structure": {"blade": {"model": "rigid"}, "tower": {"model": "rigid"}},
             "duration_s": 1.0}
     for ds in (True, False):
         case = load_cases(_write(tmp_path, {**base, "aero": {"model": "bem",
                                                              "dynamic_stall": ds}}))[0]
-        _, coupling, _ = build_hawt(case, load_turbine(case.turbine))
+        _, coupling = build(case)
         assert (coupling.aero.stall is not None) == ds
     case = load_cases(_write(tmp_path, {**base, "aero": {"model": "bem"}}))[0]
-    assert case.aero["dynamic_stall"] is False
+    assert case.aero.dynamic_stall is False

@@ -6,11 +6,12 @@ import pytest
 
 from aero.bem import BEMOptions, RotorGeometry, solve
 from aero.coupling import UnsteadyBEM
-from loads.hawt import AeroCoupling, SteadyWindCase, build_steady_wind, run_steady_wind
+from loads.build import build, simulate
+from loads.hawt import AeroCoupling, steady_wind
 from loads.stability import blade_aeroelastic_modes
 from loads.wind import WindField
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 
 POINTS = [(8.0, 8.55, 0.96), (11.0, 10.0, 0.96), (15.0, 10.0, 10.37)]   # operating curve
 
@@ -26,7 +27,7 @@ def test_rigid_time_domain_matches_steady_bem(iwt, wind, rpm, pitch):
     """Rigid blades, rigid tower, constant speed and pitch, steady uniform wind, Oye dynamic
     inflow: mean aerodynamic power and thrust within 1 % of the steady BEM (tilt and cone
     included in both)."""
-    df = run_steady_wind(SteadyWindCase(wind_speed=wind, rotor_speed_rpm=rpm, pitch_deg=pitch,
+    df = simulate(steady_wind(wind_speed=wind, rotor_speed_rpm=rpm, pitch_deg=pitch,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         gravity=False, inflow="oye", duration=16.0,
                                         output_dt=0.05))
@@ -34,7 +35,7 @@ def test_rigid_time_domain_matches_steady_bem(iwt, wind, rpm, pitch):
     assert mean_last_revs(df, "aeroPower", rpm) == pytest.approx(steady.power, rel=0.01)
     assert mean_last_revs(df, "rotorThrust", rpm) == pytest.approx(steady.thrust, rel=0.01)
     # the drive constraint absorbs the aerodynamic torque
-    assert mean_last_revs(df, "shaftTorque", rpm) == pytest.approx(steady.torque, rel=0.01)
+    assert mean_last_revs(df, "driveTorque", rpm) == pytest.approx(steady.torque, rel=0.01)
 
 
 @pytest.mark.parametrize("wind, rpm, pitch, shear", [(11.0, 10.0, 0.96, 0.2),
@@ -44,7 +45,7 @@ def test_sheared_wind_time_domain_matches_steady_bem(iwt, wind, rpm, pitch, shea
     blade and annulus) against the steady solver's azimuth sectors (36): mean power and thrust
     over two revolutions within 0.3 % (measured 0.00 %); shear lowers the power against
     uniform wind at the same hub speed (the disc mean of a concave profile's cube)."""
-    df = run_steady_wind(SteadyWindCase(wind_speed=wind, rotor_speed_rpm=rpm, pitch_deg=pitch,
+    df = simulate(steady_wind(wind_speed=wind, rotor_speed_rpm=rpm, pitch_deg=pitch,
                                         shear=shear, blade=BodyOptions(model="rigid"),
                                         tower=None, gravity=False, inflow="quasi-steady",
                                         duration=16.0, output_dt=0.02))
@@ -72,7 +73,7 @@ def test_free_rotor_with_the_steady_torque_holds_its_speed(iwt):
                             WindField(11.0, 0.0, iwt.layout.hub_height_m))
     df = model.run(30.0, h=0.02, on_step=coupling, output_dt=0.5,
                    extra_channels=coupling.channels)
-    assert df.rotorTorque.iloc[0] == pytest.approx(steady.torque, rel=1e-3)
+    assert df.aeroTorque.iloc[0] == pytest.approx(steady.torque, rel=1e-3)
     assert np.abs(df.rotorSpeed / (np.pi / 3) - 1).max() < 1e-3
 
 
@@ -83,7 +84,7 @@ def test_yawed_wind_time_domain_matches_steady_bem(iwt, yaw_deg):
     mean power and thrust over two revolutions within 0.5 % (measured 0.01 %), and the
     power between cos^3 and cos^2 of the misalignment times the aligned rotor's (measured
     cos^2.3 at 11 m/s)."""
-    df = run_steady_wind(SteadyWindCase(wind_speed=11.0, pitch_deg=0.96,
+    df = simulate(steady_wind(wind_speed=11.0, pitch_deg=0.96,
                                         wind_direction_deg=yaw_deg,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         gravity=False, inflow="quasi-steady", duration=16.0,
@@ -108,7 +109,7 @@ def test_skewed_wake_correction_in_the_time_domain_matches_the_steady_solver(iwt
         return 2 * np.abs(np.fft.rfft(x - x.mean())[1]) / len(x)
     amp = {}
     for skew in (False, True):
-        model, coupling = build_steady_wind(SteadyWindCase(
+        model, coupling = build(steady_wind(
             wind_speed=11.0, pitch_deg=0.96, wind_direction_deg=30.0,
             bem=BEMOptions(skewed_wake=skew), blade=BodyOptions(model="rigid"), tower=None,
             gravity=False, inflow="quasi-steady"))
@@ -129,7 +130,7 @@ def test_skewed_wake_correction_in_the_time_domain_matches_the_steady_solver(iwt
 
 
 def test_quasi_steady_inflow_is_exact_at_steady_state(iwt):
-    df = run_steady_wind(SteadyWindCase(wind_speed=11.0, blade=BodyOptions(model="rigid"),
+    df = simulate(steady_wind(wind_speed=11.0, blade=BodyOptions(model="rigid"),
                                         tower=None, gravity=False, inflow="quasi-steady",
                                         duration=10.0, output_dt=0.05))
     steady = solve(RotorGeometry.from_turbine(iwt), 11.0, np.pi / 3, 0.0)
@@ -155,10 +156,10 @@ def test_stiff_flexible_blade_reproduces_rigid(iwt):
 
 
 def test_zero_wind_parked_rotor_has_no_aerodynamic_torque():
-    df = run_steady_wind(SteadyWindCase(wind_speed=0.0, rotor_speed_rpm=0.0,
+    df = simulate(steady_wind(wind_speed=0.0, rotor_speed_rpm=0.0,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         gravity=False, duration=1.0))
-    assert np.allclose(df["rotorTorque"], 0.0) and np.allclose(df["rotorThrust"], 0.0)
+    assert np.allclose(df["aeroTorque"], 0.0) and np.allclose(df["rotorThrust"], 0.0)
 
 
 @pytest.mark.parametrize("pitch_deg", [0.0, 90.0])
@@ -177,11 +178,11 @@ def test_parked_rotor_in_storm_wind_matches_steady_bem(iwt, pitch_deg):
                    extra_channels=coupling.channels)
     steady = solve(rotor, 30.0, 0.0, np.radians(pitch_deg))
     assert df.rotorThrust.iloc[-1] == pytest.approx(steady.thrust, rel=0.02)
-    assert df.rotorTorque.iloc[-1] == pytest.approx(steady.torque, rel=0.02)
+    assert df.aeroTorque.iloc[-1] == pytest.approx(steady.torque, rel=0.02)
 
 
 def test_aero_channels_and_units():
-    df = run_steady_wind(SteadyWindCase(wind_speed=9.0, rotor_speed_rpm=9.0,
+    df = simulate(steady_wind(wind_speed=9.0, rotor_speed_rpm=9.0,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         duration=2.0, output_dt=0.5))
     units = df.attrs["units"]
@@ -199,7 +200,7 @@ def test_station_channels_of_chosen_blades(iwt):
     normal force at 60 m is blade 1's shifted by that time (the tilt makes it vary over the
     revolution, by several %); blade 4 is refused."""
     rpm = 9.0
-    df = run_steady_wind(SteadyWindCase(wind_speed=9.0, rotor_speed_rpm=rpm,
+    df = simulate(steady_wind(wind_speed=9.0, rotor_speed_rpm=rpm,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         gravity=False, inflow="quasi-steady", duration=14.0,
                                         output_dt=0.02, station_channel_blades=(1, 3)))
@@ -215,7 +216,7 @@ def test_station_channels_of_chosen_blades(iwt):
     err = min(np.abs(np.interp(t[sel] - lag, t, n1) - n3[sel]).max() for lag in (T / 3, 2 * T / 3))
     assert err < 0.05 * np.ptp(n1[sel])
     with pytest.raises(ValueError, match="station_blades"):
-        build_steady_wind(SteadyWindCase(blade=BodyOptions(model="rigid"), tower=None,
+        build(steady_wind(blade=BodyOptions(model="rigid"), tower=None,
                                          station_channel_blades=(4,)))
 
 
@@ -245,7 +246,7 @@ def test_root_moment_channels_do_not_depend_on_the_load_lead():
     mean edgewise moment at 0.04 s."""
     means = {}
     for h in (0.04, 0.01):
-        df = run_steady_wind(SteadyWindCase(wind_speed=11.0, blade=BodyOptions(model="rigid"),
+        df = simulate(steady_wind(wind_speed=11.0, blade=BodyOptions(model="rigid"),
                                             tower=None, duration=12.0, h=h, output_dt=0.02))
         d = df[df.time >= 6.0]
         means[h] = (d.bladeRootBending_Mx_1.mean(), d.bladeRootBending_My_1.mean())
@@ -263,7 +264,7 @@ def test_midstep_loads_double_the_usable_step():
     stats = {}
     for h, mid, rho in ((0.01, True, 0.6), (0.04, True, 0.6), (0.04, False, 0.6),
                         (0.04, True, 0.8)):
-        model, coupling = build_steady_wind(SteadyWindCase(wind_speed=11.0, h=h,
+        model, coupling = build(steady_wind(wind_speed=11.0, h=h,
                                                            midstep_loads=mid))
         model.spectral_radius = rho
         df = model.run(60.0, h=h, on_step=coupling, output_dt=0.04,
@@ -289,7 +290,7 @@ def test_midstep_loads_hold_h_004_through_a_wind_step():
     range (measured: means 0.05 %, peaks 0.2 %, rms 3 %)."""
     runs = {}
     for h in (0.01, 0.04):
-        model, coupling = build_steady_wind(SteadyWindCase(
+        model, coupling = build(steady_wind(
             wind_speed=8.0, shear=0.2, pitch_deg=0.96, dynamic_stall=True, h=h))
         coupling.wind = dataclasses.replace(coupling.wind, step_time=20.0, step_speed=14.0)
         df = model.run(40.0, h=h, on_step=coupling, output_dt=0.04,
@@ -310,7 +311,7 @@ def test_midstep_loads_hold_h_004_through_a_wind_step():
 def test_linearised_blade_without_wind_is_the_structure():
     """No wind, rotor at rest: the aerodynamic derivatives vanish and the linearised blade has
     the body's own reduced-mode frequencies and the set structural damping (0.5 %)."""
-    model, coupling = build_steady_wind(SteadyWindCase(wind_speed=0.0, rotor_speed_rpm=0.0,
+    model, coupling = build(steady_wind(wind_speed=0.0, rotor_speed_rpm=0.0,
                                                        tower=None, gravity=False))
     model.run(0.1, h=0.02, on_step=coupling)
     modes = blade_aeroelastic_modes(model, coupling)
@@ -336,7 +337,7 @@ def test_edgewise_damping_of_the_time_domain_against_linearised_aeroelastic_mode
     from scipy.optimize import curve_fit
     runs = {}
     for gust in (False, True):
-        model, coupling = build_steady_wind(SteadyWindCase(
+        model, coupling = build(steady_wind(
             wind_speed=11.0, pitch_deg=0.96, tower=None, gravity=False, h=0.01))
         if gust:
             coupling.wind = dataclasses.replace(coupling.wind, series=(
@@ -382,7 +383,7 @@ def test_flexible_blades_cms_against_geometrically_exact_beam():
     for name, opts in (("cms", BodyOptions(model="cms")),
                        ("cms-ec", BodyOptions(model="cms", shear_centre=False)),
                        ("beam", BodyOptions(model="beam"))):
-        df = run_steady_wind(SteadyWindCase(wind_speed=11.0, pitch_deg=0.96, blade=opts,
+        df = simulate(steady_wind(wind_speed=11.0, pitch_deg=0.96, blade=opts,
                                             tower=None, gravity=False, inflow="quasi-steady",
                                             duration=16.0, output_dt=0.1))
         assert df.attrs["status"] == "completed"

@@ -5,7 +5,8 @@ import pytest
 from aero.bem import RotorGeometry
 from aero.coupling import UnsteadyBEM
 from aero.polars import StallTables
-from loads.hawt import SteadyWindCase, run_steady_wind
+from loads.build import simulate
+from loads.hawt import steady_wind
 from turbines.structure.bodies import BodyOptions
 
 
@@ -54,8 +55,8 @@ def test_separation_lags_and_loops(rotor):
 def test_dynamic_stall_keeps_the_steady_mean():
     base = dict(wind_speed=11.0, blade=BodyOptions(model="rigid"), tower=None, gravity=False,
                 inflow="quasi-steady", duration=8.0, output_dt=0.05)
-    a = run_steady_wind(SteadyWindCase(**base))
-    b = run_steady_wind(SteadyWindCase(**base, dynamic_stall=True))
+    a = simulate(steady_wind(**base))
+    b = simulate(steady_wind(**base, dynamic_stall=True))
     last = lambda df: df.loc[df["time"] >= 2.0, "aeroPower"].mean()
     assert last(b) == pytest.approx(last(a), rel=0.005)
 
@@ -79,7 +80,7 @@ def test_stalled_share_and_the_coarse_step_warning():
     deep-stall case of docs/aero-hawt.md) most of the blade is, and a 0.02 s step is flagged
     while 0.01 s is not."""
     def run(wind, h):
-        return run_steady_wind(SteadyWindCase(wind_speed=wind, pitch_deg=0.96,
+        return simulate(steady_wind(wind_speed=wind, pitch_deg=0.96,
                                               blade=BodyOptions(model="rigid"), tower=None,
                                               gravity=False, inflow="quasi-steady",
                                               duration=3.0, h=h, output_dt=0.1))

@@ -6,8 +6,8 @@ import sys
 
 import numpy as np
 import pytest
-
 from conftest import REPO, SHARED
+
 from loads.cli import main
 
 

@@ -4,7 +4,6 @@ recorded before the configuration tree and the package layout changed (tests/dat
 import json
 
 import pytest
-
 import regression_values as rv
 
 

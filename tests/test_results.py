@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from loads.results import read_frame, write_frame
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
 
 
 def test_diverging_run_keeps_what_it_computed(iwt):
@@ -38,6 +38,7 @@ def test_frames_round_trip_with_units(tmp_path):
 
 def test_failed_write_leaves_the_old_file(tmp_path, monkeypatch):
     import os
+
     import pandas as pd
     path = tmp_path / "out.csv"
     path.write_text("old")

@@ -3,8 +3,8 @@ import json
 import textwrap
 
 import pytest
-
 from conftest import MINI
+
 from loads.cli import main
 from turbines import load_turbine, save_turbine
 

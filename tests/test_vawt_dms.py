@@ -4,10 +4,10 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import REPO
 
 from aero.polars import PolarTable, ReynoldsPolars
 from aero.vawt import NU_AIR, VawtRotor, _momentum_ct, dms, straight_circular_straight
-from conftest import REPO
 from turbines import load_polar_set
 
 OMEGA_SNL = 46.7 * np.pi / 30
@@ -125,6 +125,7 @@ def test_snl17_definition_matches_the_reference_rotor(snl17):
 ])
 def test_vawt_definition_errors(tmp_path, edit, fragments):
     import yaml
+
     from turbines import DefinitionError, load_turbine
     data = yaml.safe_load((REPO / "turbines/data/snl-17m/turbine.yaml").read_text())
     edit(data["blades"][0])

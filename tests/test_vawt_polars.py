@@ -1,9 +1,9 @@
 """Shipped NACA 00xx polar sets (from Sandia CACTUS) and their loaders."""
 import numpy as np
 import pytest
+from conftest import REPO, SHARED
 
 from aero.polars import PolarError, PolarTable, ReynoldsPolars, read_cactus
-from conftest import REPO, SHARED
 from turbines import load_polar_set
 
 AIRFOILS = REPO / "turbines/data/airfoils"

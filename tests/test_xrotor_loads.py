@@ -11,8 +11,8 @@ import pytest
 from aero.tables import GroupLoadTable, LoadTables, read_load_tables, streamtube_tables
 from aero.vawt import dms, rotors_from_definition
 from turbines import load_turbine
-from turbines.structure.bodies import BodyOptions
 from turbines.errors import DefinitionError
+from turbines.structure.bodies import BodyOptions
 
 W, OMEGA = 12.5, 0.83
 
@@ -195,7 +195,7 @@ def test_cli_torque_rigid_reproduces_the_streamtube_torque(dms_torque, tmp_path)
                  "torque_vs_azimuth_rigid.csv", "free_rigid.csv", "summary.json"):
         assert (tmp_path / name).is_file()
     tva = pd.read_csv(tmp_path / "torque_vs_azimuth_rigid.csv", comment="#")
-    assert len(tva) == 72 and tva["rotorTorque"].mean() == pytest.approx(dms_torque, rel=0.01)
+    assert len(tva) == 72 and tva["driveTorque"].mean() == pytest.approx(dms_torque, rel=0.01)
 
 
 def test_live_streamtube_loads_rigid_rotor(dms_torque):

@@ -10,9 +10,9 @@ import pytest
 
 from turbines import load_turbine
 from turbines.definition import frames
-from turbines.structure.bodies import BodyOptions
-from turbines.errors import DefinitionError
 from turbines.definition.thin_walled import D26_MATERIALS, Wall, section_properties
+from turbines.errors import DefinitionError
+from turbines.structure.bodies import BodyOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 #: D2.6 Table 2 (root frame at 25 % chord) and Table 1
@@ -156,9 +156,10 @@ def test_rotor_mass_properties_and_central_body(xrotor):
 
 
 def test_cli_info_prints_mass_properties():
-    from loads.cli import main
     import contextlib
     import io
+
+    from loads.cli import main
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
         assert main(["info", "xrotor"]) == 0
@@ -227,7 +228,7 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
     m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), gravity=False,
                                       ramp_s=4.0))
     df = m.run(6.0, h=0.01, output_dt=0.01)
-    t, w, q = df["time"].to_numpy(), df["rotorSpeed"].to_numpy(), df["rotorTorque"].to_numpy()
+    t, w, q = df["time"].to_numpy(), df["rotorSpeed"].to_numpy(), df["driveTorque"].to_numpy()
     mid = (t > 0.5) & (t < 3.5)
     wdot = np.gradient(w, t)
     np.testing.assert_allclose(q[mid], -J * wdot[mid], rtol=0.01, atol=1e-3 * J * wdot.max())
@@ -237,7 +238,7 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
     m.release(Q)
     df = m.run(3.0, h=0.01, output_dt=0.01)
     free = df[df["imposed"] == 0]
-    assert (free["rotorTorque"] == Q).all()
+    assert (free["driveTorque"] == Q).all()
     slope = np.polyfit(free["time"], free["rotorSpeed"], 1)[0]
     assert slope == pytest.approx(-Q / J, rel=1e-3)
 
@@ -246,8 +247,9 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
 def test_point_mass_enters_every_blade_model(xrotor, model):
     """The secondary-rotor mass on the lower blades is in the Exudyn bodies: the mass each
     body reports includes it."""
-    from turbines.structure.bodies import add_blade
     import exudyn as exu
+
+    from turbines.structure.bodies import add_blade
     g = xrotor.group("lower")
     mbs = exu.SystemContainer().AddSystem()
     b = add_blade(mbs, g.blade, BodyOptions(model=model), point_masses=[(70.0, 10000.0)])
@@ -258,8 +260,9 @@ def test_point_mass_enters_every_blade_model(xrotor, model):
 def test_cms_damping_set_per_mode(xrotor):
     """mode_damping overrides the family ratios of the first modes: in the body's own
     (mass-orthonormal) modal coordinates its damping matrix is diag(2 zeta omega)."""
-    from turbines.structure.bodies import add_blade
     import exudyn as exu
+
+    from turbines.structure.bodies import add_blade
     mbs = exu.SystemContainer().AddSystem()
     b = add_blade(mbs, xrotor.group("upper").blade,
                   BodyOptions(model="cms", mode_damping=(0.02, 0.03, 0.04)))
@@ -277,6 +280,7 @@ def _settled_tip(model, blade, arcs, force, static_order=1, chord_fraction=0.25)
     axis with ``chord_fraction=None``; global = root frame), heavy damping, run to rest; returns
     (tip displacement, tip twist about z_b [rad])."""
     import exudyn as exu
+
     from turbines.structure.bodies import add_blade, blade_stations
     from turbines.structure.simulation import SimulationModel
     st = blade_stations(blade, np.append(arcs, blade.arc_length_m), chord_fraction=chord_fraction)

@@ -15,9 +15,9 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from turbines.definition import schema  # noqa: E402
-from turbines.definition.frames import FOCUS_TO_BLADE_ROOT  # noqa: E402
-from turbines.definition.tables import write_table  # noqa: E402
+from turbines.definition import schema
+from turbines.definition.frames import FOCUS_TO_BLADE_ROOT
+from turbines.definition.tables import write_table
 
 SRC = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT.parent / "shared/data/iwt_7p5_164"
 RAW = SRC / "wtuq_raw/use_cases/stability_analysis/reference_data"

@@ -12,9 +12,9 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from aero.polars import read_cactus  # noqa: E402
-from turbines.definition import schema  # noqa: E402
-from turbines.definition.tables import write_table  # noqa: E402
+from aero.polars import read_cactus
+from turbines.definition import schema
+from turbines.definition.tables import write_table
 
 SRC = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT.parent / "shared/data/vawt_polars"
 OUT = ROOT / "turbines/data/airfoils"

@@ -25,9 +25,9 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from turbines.definition import schema  # noqa: E402
-from turbines.definition.tables import write_table  # noqa: E402
-from turbines.definition.thin_walled import BladeLayup, blade_section  # noqa: E402
+from turbines.definition import schema
+from turbines.definition.tables import write_table
+from turbines.definition.thin_walled import BladeLayup, blade_section
 
 OUT = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "turbines/data/xrotor"
 #: D2.6 Table 2, root frame at 25 % chord: mass [kg], CG along the blade and behind the pitch

@@ -12,10 +12,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-import numpy as np  # noqa: E402
+import numpy as np
 
-from loads.hawt import SteadyWindCase, build_steady_wind, run_steady_wind  # noqa: E402
-from turbines.structure.bodies import BodyOptions  # noqa: E402
+from loads.build import build, simulate
+from loads.hawt import steady_wind
+from turbines.structure.bodies import BodyOptions
 
 POINTS = [(8.0, 8.55, 0.96), (11.0, 10.0, 0.96), (15.0, 10.0, 10.37)]
 
@@ -45,10 +46,11 @@ def main():
           "mean after 12 s; station twist [deg] at", TWIST_ARCS, "m")
     ref = rigid_states = None
     for name, opts in TABLE1:
-        case = SteadyWindCase(wind_speed=11.0, pitch_deg=0.96, blade=opts, tower=None,
+        case = steady_wind(wind_speed=11.0, pitch_deg=0.96, blade=opts, tower=None,
                               gravity=False, inflow="quasi-steady", duration=16.0, output_dt=0.1)
-        model, coupling = build_steady_wind(case)
-        df = model.run(case.duration, h=case.h, on_step=coupling, output_dt=case.output_dt,
+        model, coupling = build(case)
+        df = model.run(case.duration_s, h=case.time_step_s, on_step=coupling,
+                       output_dt=case.outputs.dt_s,
                        extra_channels=coupling.channels)
         states = model.blade_state_arrays()
         rigid_states = rigid_states or states
@@ -65,7 +67,7 @@ def main():
         start = 60.0 - 3 * 60.0 / rpm
         row = {}
         for model in ("rigid", "cms"):
-            df = run_steady_wind(SteadyWindCase(wind_speed=wind, rotor_speed_rpm=rpm,
+            df = simulate(steady_wind(wind_speed=wind, rotor_speed_rpm=rpm,
                                                 pitch_deg=pitch, blade=BodyOptions(model=model),
                                                 duration=60.0, output_dt=0.1))
             row[model] = (mean_last(df, "aeroPower", start), mean_last(df, "rotorThrust", start),

@@ -12,9 +12,9 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from loads.plots import speed_torque_plot, torque_azimuth_plot  # noqa: E402
-from loads.procedures import compare_blade_models  # noqa: E402
-from loads.results import write_frame  # noqa: E402
+from loads.plots import speed_torque_plot, torque_azimuth_plot
+from loads.procedures import compare_blade_models
+from loads.results import write_frame
 
 OUT = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "docs"
 

@@ -20,18 +20,21 @@ class Registry:
         self._entries: dict[str, Any] = {}
         self._docs: dict[str, str] = {}
 
-    def register(self, name: str, entry: Any = None, doc: str = "") -> Callable | Any:
-        """Add ``entry`` under ``name``; usable as a decorator when ``entry`` is omitted."""
-        if entry is None:
-            def decorate(obj):
-                self.register(name, obj, doc or (obj.__doc__ or "").strip().split("\n")[0])
-                return obj
-            return decorate
+    def register(self, name: str, entry: Any = None, doc: str = "") -> Any:
+        """Add ``entry`` under ``name`` (``None`` for a name with no object, e.g. an option
+        that a class handles itself); returns ``entry``."""
         if name in self._entries:
             raise ValueError(f"{self.kind} {name!r} is registered twice")
         self._entries[name] = entry
         self._docs[name] = doc
         return entry
+
+    def decorator(self, name: str, doc: str = "") -> Callable:
+        """``@registry.decorator(name)`` registers the decorated object."""
+        def decorate(obj):
+            self.register(name, obj, doc or (obj.__doc__ or "").strip().split("\n")[0])
+            return obj
+        return decorate
 
     def names(self) -> tuple[str, ...]:
         return tuple(self._entries)

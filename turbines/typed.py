@@ -98,9 +98,9 @@ def _coerce(value, tp, meta, path):
     if tp is str:
         if not isinstance(value, str):
             _fail("expected a string", path, value)
-        allowed = _choices(meta.get("choices"))
-        if allowed and value not in allowed:
-            _fail(f"unknown option; choose one of {list(allowed)}", path, value)
+        spec = meta.get("choices")
+        if spec is not None and value not in _choices(spec):
+            _fail(f"unknown option; choose one of {list(_choices(spec))}", path, value)
         return value
     if origin is tuple:
         if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
@@ -211,7 +211,9 @@ def _message(exc: DefinitionError) -> str:
 
 
 def _type_name(tp) -> str:
-    return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
+    if typing.get_origin(tp) is not None:
+        return str(tp).replace("typing.", "").replace("collections.abc.", "")
+    return getattr(tp, "__name__", None) or str(tp)
 
 
 def _plain(value):

@@ -9,8 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .turbine import Blade
 from .frames import principal_in_section, section_in_blade_root
+from .turbine import Blade
 
 
 @dataclass(frozen=True)

@@ -9,17 +9,27 @@ from __future__ import annotations
 import copy
 import dataclasses
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import yaml
 
-from . import schema
-from .turbine import (Blade, Layout, Material, Operation, Polar, RigidBody, Tower,
-                         TurbineDefinition, _check_keys, scalars_from_dict)
 from ..errors import DefinitionError
+from . import schema
 from .polar_files import load_polar_set, save_polar_set
 from .tables import read_table, write_table
+from .turbine import (
+    Blade,
+    Layout,
+    Material,
+    Operation,
+    RigidBody,
+    Tower,
+    TurbineDefinition,
+    _check_keys,
+    scalars_from_dict,
+)
 from .vawt import build_vawt
 
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"

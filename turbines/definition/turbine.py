@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -161,7 +162,7 @@ class RigidBody:
     description: str = ""
 
     @classmethod
-    def from_dict(cls, name: str, data: Mapping, source: str) -> "RigidBody":
+    def from_dict(cls, name: str, data: Mapping, source: str) -> RigidBody:
         where = f"rigid_bodies.{name}"
         _check_keys(data, {"mass_kg", "cg_m", "inertia_kgm2", "frame", "description"},
                     {"mass_kg", "cg_m", "inertia_kgm2", "frame"}, where, source)

@@ -22,18 +22,19 @@ blades:
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from ..errors import DefinitionError
 from . import schema
 from .polar_files import load_polar_set
 from .tables import read_table
 from .turbine import Blade, Polar, _check_keys, _inertia, _number, _vector
-from ..errors import DefinitionError
 
 AIRFOILS = Path(__file__).resolve().parents[1] / "data" / "airfoils"
 SHAPES = ("h-rotor", "straight-circular-straight", "coned", "curve")

@@ -14,19 +14,26 @@ arrays in the report's global frame.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from ..definition import frames
+from ..definition import TurbineDefinition, frames
 from ..definition.frames import cross_rows
-from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade, add_tower,
-                     blade_stations)
-from ..definition import TurbineDefinition
 from ..errors import DefinitionError
+from .bodies import (
+    BodyOptions,
+    CmsBladeSet,
+    CmsBody,
+    States,
+    Stations,
+    add_blade,
+    add_tower,
+    blade_stations,
+)
 from .mass import MassProperties, inertia6, rna_rigid_body
 from .simulation import SimulationModel
 
@@ -104,7 +111,7 @@ class TurbineOptions:
 
 
 CHANNEL_UNITS = {"time": "s", "rotorSpeed": "rad/s", "rotorAzimuth": "rad",
-                 "shaftTorque": "N m", "generatorTorque": "N m", "generatorPower": "W"}
+                 "driveTorque": "N m", "generatorTorque": "N m", "generatorPower": "W"}
 
 
 class TurbineModel(SimulationModel):
@@ -197,8 +204,7 @@ class TurbineModel(SimulationModel):
         self._n_load = len(self.load_stations.arc)
         bopt = options.blade
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
-            bopt = BodyOptions(**{**bopt.__dict__, "damping": dict(bopt.damping),
-                                  "reference_speed_rad_s": rotor.omega})
+            bopt = bopt.replace(reference_speed_rad_s=rotor.omega)
         pitch0 = np.radians(self._pitch(0.0))
         self.blades, self.pitch_joints, self._root0 = [], [], []
         for k in range(self.n_blades):
@@ -379,7 +385,7 @@ class TurbineModel(SimulationModel):
         phi = float(self._out(self.rotor_node, "Coordinates")[3])
         q = self.shaft_torque()
         ch = {"time": t, "rotorSpeed": omega, "rotorAzimuth": phi % (2 * np.pi),
-              "shaftTorque": q, "generatorTorque": q, "generatorPower": q * omega}
+              "driveTorque": q, "generatorTorque": q, "generatorPower": q * omega}
         pitch = np.radians(self._pitch(t))
         top_now = self._out(self.nacelle_node, "Position")
         blade_sums = []

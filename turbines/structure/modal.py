@@ -20,9 +20,18 @@ from scipy.optimize import curve_fit
 
 from ..definition import frames
 from .bodies import BodyOptions, CmsBody, add_blade, add_tower, blade_stations
-from .eigen import (BLADE_PARTS, TOWER_PARTS, Mode, assembled_modes, complex_modes,
-                    current_body_rotation, family,
-                    node_coordinates, solver_settings, system_matrices)
+from .eigen import (
+    BLADE_PARTS,
+    TOWER_PARTS,
+    Mode,
+    assembled_modes,
+    complex_modes,
+    current_body_rotation,
+    family,
+    node_coordinates,
+    solver_settings,
+    system_matrices,
+)
 from .hawt import RotorMode, TurbineModel, TurbineOptions
 from .mass import inertia6, rna_rigid_body
 
@@ -39,8 +48,7 @@ def blade_modes(blade, options: BodyOptions = BodyOptions(), rpm: float = 0.0, n
         return []
     omega = rpm * np.pi / 30.0
     if options.model == "cms":
-        options = BodyOptions(**{**options.__dict__, "damping": dict(options.damping),
-                                 "reference_speed_rad_s": omega})
+        options = options.replace(reference_speed_rad_s=omega)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     if omega == 0.0:

@@ -9,7 +9,7 @@ with ``df.attrs['status']`` saying why it stopped.
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import exudyn as exu
 import pandas as pd

@@ -20,14 +20,13 @@ import numpy as np
 import pandas as pd
 
 from ..definition import frames
-from .bodies import (BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade,
-                     blade_stations)
-from ..errors import DefinitionError
 from ..definition.blade_geometry import structural_stations
+from ..definition.vawt import VawtDefinition
+from ..errors import DefinitionError
 from .beamfe import blade_fe
+from .bodies import BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade, blade_stations
 from .mass import MassProperties, lumps_properties, tributary_lumps, with_point_masses
 from .simulation import SimulationModel
-from ..definition.vawt import VawtDefinition
 
 
 @dataclass(frozen=True)
@@ -97,8 +96,8 @@ class BladeInfo:
 
 
 CHANNEL_UNITS = {"time": "s", "rotorAzimuth": "rad", "rotorAzimuth_d26": "rad",
-                 "rotorSpeed": "rad/s", "rotorTorque": "N m", "rotorPower": "W",
-                 "aeroTorque": "N m", "imposed": "-"}
+                 "rotorSpeed": "rad/s", "driveTorque": "N m", "rotorPower": "W",
+                 "aeroTorque": "N m", "aeroPower": "W", "imposed": "-"}
 
 
 class VawtModel(SimulationModel):
@@ -151,8 +150,7 @@ class VawtModel(SimulationModel):
         # ---------------------------------------------------------- blades
         bopt = options.blade
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
-            bopt = BodyOptions(**{**bopt.__dict__, "damping": dict(bopt.damping),
-                                  "reference_speed_rad_s": options.omega_rad_s})
+            bopt = bopt.replace(reference_speed_rad_s=options.omega_rad_s)
         counts = options.load_points or {}
         unknown = set(counts) - {gr.name for gr in defn.groups}
         if unknown:
@@ -438,7 +436,8 @@ class VawtModel(SimulationModel):
         q = self.rotor_torque()
         ch = {"time": t, "rotorAzimuth": psi % (2 * np.pi),
               "rotorAzimuth_d26": float(frames.d26_azimuth(psi)), "rotorSpeed": w,
-              "rotorTorque": q, "rotorPower": q * w, "aeroTorque": self.aero_torque(),
+              "driveTorque": q, "rotorPower": q * w, "aeroTorque": (qa := self.aero_torque()),
+              "aeroPower": qa * w,
               "imposed": float(self._imposed)}
         for info, d, (o, Rb, _) in zip(self.info, self.tip_deflections(), self._tip_ref):
             for a, v in zip("xyz", d):

@@ -9,11 +9,11 @@ import numpy as np
 
 from ...definition.blade_geometry import structural_stations
 from ...errors import DefinitionError
-from ..eigen import BLADE_PARTS, assembled_modes
 from ..beamfe import BeamFE, blade_fe, blade_sections, tower_fe
-from ..reduction import blade_families, craig_bampton, tower_families, uniform_load_patterns
+from ..eigen import BLADE_PARTS, assembled_modes
 from ..mass import nearest, tributary_lumps, with_point_masses
-from .base import Body, Stations, blade_stations, _along_axis, _beam_node_frame
+from ..reduction import blade_families, craig_bampton, tower_families, uniform_load_patterns
+from .base import Body, Stations, _along_axis, _beam_node_frame, blade_stations
 from .chain import AncfBody, BeamBody
 from .cms import CmsBody
 from .options import DEFAULT_ELEMENTS, DEFAULT_MODES, BodyOptions

@@ -2,17 +2,17 @@
 project's beam FE and a Craig-Bampton basis (:mod:`turbines.structure.reduction`)."""
 from __future__ import annotations
 
-import exudyn as exu
-import exudyn.itemInterface as eii
 from typing import NamedTuple
 
+import exudyn as exu
+import exudyn.itemInterface as eii
 import numpy as np
 import scipy.sparse as sp
 from exudyn.FEM import ObjectFFRFreducedOrderInterface
 
 from ...definition import frames
-from ..beamfe import BeamFE, _shape
 from ...definition.frames import cross_rows
+from ..beamfe import BeamFE, _shape
 from .base import Body, States, _frame_loads, _output
 
 

@@ -1,13 +1,20 @@
 """Options of the flexible bodies (:class:`BodyOptions`) and their defaults."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
 
 from ...errors import DefinitionError
+from ...registry import Registry
+from ...typed import Config, option
 
-BODY_MODELS = ("rigid", "beam", "ancf", "cms")
+#: body models by name (the builders in :mod:`.build` dispatch on them)
+BODY_MODELS = Registry("body model")
+BODY_MODELS.register("rigid", doc="one rigid body with the blade's mass properties")
+BODY_MODELS.register("beam", doc="geometrically exact beam (ObjectBeamGeometricallyExact)")
+BODY_MODELS.register("ancf", doc="ANCF beam (straight blades; modal analysis only)")
+BODY_MODELS.register("cms", doc="floating-frame Craig-Bampton body (ObjectFFRFreducedOrder)")
 DEFAULT_DAMPING = MappingProxyType({"flap": 0.005, "edge": 0.005, "torsion": 0.005,
                                     "fore-aft": 0.01, "side-side": 0.01, "axial": 0.005,
                                     "other": 0.005})
@@ -17,7 +24,7 @@ DEFAULT_MODES = {"blade": 8, "tower": 8}
 
 
 @dataclass(frozen=True)
-class BodyOptions:
+class BodyOptions(Config):
     """How to build a flexible body.
 
     Parameters
@@ -55,46 +62,26 @@ class BodyOptions:
         False is the same structural model as ``beam``, for comparisons.
     """
 
-    model: str = "cms"
-    n_elements: int | None = None
-    n_modes: int | None = None
-    fe_elements: int = 40
-    damping: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_DAMPING))
-    reference_speed_rad_s: float = 0.0
-    static_modes: bool = True
-    static_order: int = 1
-    foreshortening: bool = True
-    mode_damping: tuple = ()
-    shear_centre: bool | None = None
+    model: str = option("cms", choices=BODY_MODELS, doc="body model")
+    n_elements: int | None = option(None, ge=1, doc="beam/ancf elements (default 32 / 16)")
+    n_modes: int | None = option(None, ge=1, doc="cms fixed-interface modes (default 8)")
+    fe_elements: int = option(40, ge=2, doc="elements of the beam FE a cms body is reduced from")
+    damping: Mapping[str, float] = option(factory=lambda: dict(DEFAULT_DAMPING), ge=0.0, lt=1.0,
+                                          choices=tuple(DEFAULT_DAMPING),
+                                          doc="modal damping ratio per mode family")
+    reference_speed_rad_s: float = option(0.0, ge=0.0, unit="rad/s",
+                                          doc="cms: speed of the geometric stiffness")
+    static_modes: bool = option(True, doc="cms: static correction shapes for uniform loads")
+    static_order: int = option(1, ge=1, doc="cms: load-pattern orders of the static shapes")
+    foreshortening: bool = option(True, doc="cms: second-order axial shortening")
+    mode_damping: tuple[float, ...] = option((), ge=0.0, lt=1.0,
+                                             doc="cms: damping of the first modes")
+    shear_centre: bool | None = option(None, doc="blades: torsion about the shear centre")
 
-    def __post_init__(self):
-        if self.model not in BODY_MODELS:
-            raise DefinitionError(f"unknown option; choose one of {list(BODY_MODELS)}", None,
-                                  "model", self.model)
-        if self.shear_centre is not None and not isinstance(self.shear_centre, bool):
-            raise DefinitionError("expected true, false or none", None, "shear_centre",
-                                  self.shear_centre)
+    def _check(self):
         if self.shear_centre and self.model in ("beam", "ancf"):
             raise DefinitionError(f"{self.model} bodies cannot carry a shear-centre offset; use "
                                   "cms", None, "shear_centre", self.shear_centre)
-        for name in ("n_elements", "n_modes"):
-            v = getattr(self, name)
-            if v is not None and (not isinstance(v, int) or v < 1):
-                raise DefinitionError("must be a positive integer", None, name, v)
-        unknown = set(self.damping) - set(DEFAULT_DAMPING)
-        if unknown:
-            raise DefinitionError(f"unknown mode family; use {sorted(DEFAULT_DAMPING)}", None,
-                                  "damping", sorted(unknown)[0])
-        for k, v in self.damping.items():
-            if not (0 <= v < 1):
-                raise DefinitionError("damping ratio must lie in 0..1", None, f"damping.{k}", v)
-        for i, v in enumerate(self.mode_damping):
-            if not (isinstance(v, (int, float)) and 0 <= v < 1):
-                raise DefinitionError("damping ratio must lie in 0..1", None,
-                                      f"mode_damping[{i}]", v)
-        object.__setattr__(self, "mode_damping", tuple(float(v) for v in self.mode_damping))
         merged = dict(DEFAULT_DAMPING)
         merged.update(self.damping)
         object.__setattr__(self, "damping", MappingProxyType(merged))
-
-

@@ -1,15 +1,14 @@
 """``rigid`` bodies: one rigid body with the mass, centre of gravity and inertia of the lumps."""
 from __future__ import annotations
 
+import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-import exudyn as exu
-
+from ...definition import frames
 from ...definition.frames import cross_rows
 from ..beamfe import BeamFE
 from ..mass import inertia6, lumps_properties
-from ...definition import frames
 from .base import Body, States, _frame_loads, _output
 
 

@@ -1,0 +1,306 @@
+"""The run configuration: one typed tree for a simulation, whether it comes from Python, a YAML
+case file or the command line.
+
+```yaml
+name: iwt-11                        # sweeps append their values
+turbine: {name: iwt-7.5-164, variant: null}    # shipped name or definition folder
+structure:
+  blade: {model: cms, n_modes: 8}   # turbines.structure.bodies.BodyOptions, every field
+  tower: {model: cms}               # HAWT; model: rigid holds the nacelle fixed
+  gravity: true
+drive:                              # the rotor degree of freedom, both turbine kinds
+  mode: imposed                     # imposed | free (torque law) | parked
+  speed_rpm: 10.0                   # default: the definition's rated (HAWT) / design speed
+  ramp_s: 0.0
+  torque_nm: 0.0                    # free: Q = torque_nm + torque_k_nm_s2 * omega^2 [N m]
+  pitch_deg: 0.0                    # HAWT: fixed pitch, or pitch_file (CSV time_s, pitch_deg)
+wind: {kind: uniform, speed_m_s: 11.0}         # uniform | shear | step | file
+aero:                               # none | bem (HAWT) | tabulated | streamtube (VAWT)
+  model: bem
+  inflow: oye
+  bem: {high_induction: buhl, skewed_wake: false}   # aero.bem.BEMOptions, every field
+outputs: {dt_s: 0.1, channels: []}  # empty: every channel
+procedure: {kind: simulate}         # simulate | imposed-rotation-torque | rigid-vs-flexible
+duration_s: 60.0
+time_step_s: 0.02
+```
+
+:func:`turbines.typed.Config.from_dict` rejects unknown keys with their dotted path;
+``as_dict`` reads back to an equal object. Rules that need the turbine (kind-specific models)
+are checked by :func:`check_for_turbine`, before anything is simulated.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aero.bem import BEMOptions
+from aero.coupling import INFLOW_MODELS
+from aero.vawt import STREAMTUBE_MODELS
+from turbines import resolve
+from turbines.errors import DefinitionError
+from turbines.registry import Registry
+from turbines.structure.bodies import BodyOptions
+from turbines.typed import Config, option
+
+#: aerodynamic load sources (couplings) by turbine kind; :mod:`loads.build` registers builders
+COUPLINGS = Registry("aerodynamic load model")
+COUPLINGS.register("none", {"hawt", "vawt"}, "no aerodynamic loads")
+COUPLINGS.register("bem", {"hawt"}, "live blade-element momentum loads (HAWT)")
+COUPLINGS.register("tabulated", {"vawt"}, "azimuth x wind tables of fn, ft, m (VAWT, D2.6)")
+COUPLINGS.register("streamtube", {"vawt"}, "live streamtube loads (VAWT)")
+#: closed-loop controllers for the drive (the load-case issue registers the first ones)
+CONTROLLERS = Registry("controller")
+PROCEDURES = ("simulate", "imposed-rotation-torque", "rigid-vs-flexible")
+#: ADAMS' default modal damping for flexible bodies (1 % below 100 Hz), as D2.6 used ADAMS
+XROTOR_DAMPING = {k: 0.01 for k in ("flap", "edge", "torsion", "axial", "other")}
+
+
+@dataclass(frozen=True)
+class TurbineRef(Config):
+    """Which turbine: a shipped name or a definition folder, and a variant of it."""
+
+    name: str = option("iwt-7.5-164", doc="shipped turbine name or definition folder")
+    variant: str | None = option(None, doc="variant of the definition (e.g. stiff)")
+
+
+@dataclass(frozen=True)
+class StructureConfig(Config):
+    """Body models of blades and tower and the structural solver settings."""
+
+    blade: BodyOptions = option(BodyOptions(model="cms"), doc="blade body model and options")
+    tower: BodyOptions = option(BodyOptions(model="cms"),
+                                doc="tower body (HAWT); model rigid holds the nacelle fixed")
+    gravity: bool = option(True, doc="gravity on every body")
+    spectral_radius: float = option(0.6, ge=0.0, le=1.0,
+                                    doc="generalized-alpha rho_inf (HAWT)")
+    threads: int | None = option(None, ge=1, doc="Exudyn threads; default 2 HAWT, 1 VAWT")
+
+    def _check(self):
+        for name in ("blade", "tower"):
+            if getattr(self, name).model == "ancf":
+                raise DefinitionError("ancf bodies cannot be time-integrated (Exudyn 1.13); use "
+                                      "rigid, cms or beam", None, f"{name}.model", "ancf")
+
+
+@dataclass(frozen=True)
+class DriveConfig(Config):
+    """The rotor degree of freedom and the pitch, for both turbine kinds."""
+
+    mode: str = option("imposed", choices=("imposed", "free", "parked"),
+                       doc="imposed speed (constraint torque recorded), free against a torque "
+                           "law, or parked")
+    speed_rpm: float | None = option(None, ge=0.0, unit="rpm",
+                                     doc="imposed or initial speed; default the definition's "
+                                         "rated (HAWT) or design (VAWT) speed")
+    omega_rad_s: float | None = option(None, ge=0.0, unit="rad/s",
+                                       doc="the same speed in rad/s (instead of speed_rpm)")
+    ramp_s: float = option(0.0, ge=0.0, unit="s", doc="imposed: smooth ramp from rest")
+    torque_nm: float = option(0.0, unit="N m", doc="free: constant part of the resistant torque")
+    torque_k_nm_s2: float = option(0.0, ge=0.0, unit="N m s^2",
+                                   doc="free: resistant torque k omega^2")
+    pitch_deg: float = option(0.0, unit="deg", doc="HAWT: fixed collective pitch")
+    pitch_file: str | None = option(None, doc="HAWT: CSV with time_s, pitch_deg (instead)")
+    controller: str | None = option(None, choices=CONTROLLERS,
+                                    doc="closed-loop controller (none registered yet)")
+
+    def _check(self):
+        if self.speed_rpm is not None and self.omega_rad_s is not None:
+            raise DefinitionError("give speed_rpm or omega_rad_s, not both", None,
+                                  "omega_rad_s", self.omega_rad_s)
+
+    def speed(self, default_rpm: float) -> float:
+        """The configured speed [rad/s] (``default_rpm`` [rpm] when none is given)."""
+        if self.omega_rad_s is not None:
+            return self.omega_rad_s
+        return (default_rpm if self.speed_rpm is None else self.speed_rpm) * np.pi / 30.0
+
+    def omega(self, default_rpm: float) -> float:
+        """Target (imposed) or initial (free) speed [rad/s]; 0 when parked."""
+        return 0.0 if self.mode == "parked" else self.speed(default_rpm)
+
+
+@dataclass(frozen=True)
+class WindConfig(Config):
+    """Inflow: uniform, power-law shear, a step, or a hub-height series from a file."""
+
+    kind: str = option("uniform", choices=("uniform", "shear", "step", "file"))
+    speed_m_s: float = option(11.0, ge=0.0, unit="m/s", doc="hub-height wind speed")
+    shear_exponent: float = option(0.0, ge=0.0, doc="power-law exponent (kind shear)")
+    step_time_s: float | None = option(None, ge=0.0, unit="s", doc="kind step: when")
+    step_to_m_s: float | None = option(None, gt=0.0, unit="m/s", doc="kind step: speed after")
+    file: str | None = option(None, doc="kind file: CSV with time_s, speed_m_s")
+    direction_deg: float = option(0.0, gt=-90.0, lt=90.0, unit="deg",
+                                  doc="HAWT yaw misalignment (wind direction about vertical)")
+
+    def _check(self):
+        if self.kind == "step" and (self.step_time_s is None or self.step_to_m_s is None):
+            raise DefinitionError("a step needs step_time_s and step_to_m_s", None,
+                                  "step_to_m_s" if self.step_time_s is not None
+                                  else "step_time_s", None)
+        if self.kind == "file" and not self.file:
+            raise DefinitionError("kind file needs a file", None, "file", self.file)
+        if self.kind == "shear" and self.shear_exponent == 0.0:
+            raise DefinitionError("kind shear needs shear_exponent > 0", None, "shear_exponent",
+                                  self.shear_exponent)
+
+
+@dataclass(frozen=True)
+class AeroConfig(Config):
+    """Aerodynamic loads: the model and every option of it."""
+
+    model: str = option("none", choices=COUPLINGS, doc="load source")
+    inflow: str = option("oye", choices=INFLOW_MODELS, doc="BEM induction dynamics")
+    dynamic_stall: bool = option(False, doc="BEM: Oye dynamic stall")
+    bem: BEMOptions = option(BEMOptions(), doc="BEM physics switches")
+    midstep: bool = option(True, doc="evaluate loads at mid-step (all live couplings)")
+    station_channel_blades: tuple[int, ...] = option((1,), ge=1,
+                                                     doc="HAWT: blades with per-station channels")
+    table: str | None = option(None, doc="tabulated: load-table CSV (default: generated)")
+    table_convention: str = option("flexrotor", choices=("flexrotor", "d26"),
+                                   doc="azimuth convention of the table")
+    frame: str = option("deformed", choices=("deformed", "undeformed"),
+                        doc="VAWT: frames tabulated loads act in")
+    streamtube_model: str = option("dms", choices=STREAMTUBE_MODELS,
+                                   doc="VAWT streamtube model (live loads and tables)")
+    n_slices: int = option(40, ge=2, doc="streamtube: slices over the rotor height")
+    n_azimuth: int = option(36, ge=4, doc="streamtube: azimuth points per revolution")
+    tolerance: float = option(0.005, gt=0.0, lt=1.0,
+                              doc="streamtube: relative change that re-solves the induction")
+
+    def _check(self):
+        if self.table is not None and self.model != "tabulated":
+            raise DefinitionError("a table needs model: tabulated", None, "table", self.table)
+        if self.dynamic_stall and self.model != "bem":
+            raise DefinitionError("dynamic stall is part of the BEM coupling (model: bem)", None,
+                                  "dynamic_stall", self.dynamic_stall)
+
+
+@dataclass(frozen=True)
+class OutputConfig(Config):
+    """What is recorded."""
+
+    dt_s: float | None = option(0.1, gt=0.0, unit="s", doc="channel output interval; "
+                                "null: every step")
+    channels: tuple[str, ...] = option((), doc="channel names to keep; empty: all")
+
+
+@dataclass(frozen=True)
+class ProcedureConfig(Config):
+    """What is done with the model: a plain simulation or D2.6's torque extraction
+    (:mod:`loads.procedures`; its parameters below, VAWT only)."""
+
+    kind: str = option("simulate", choices=PROCEDURES)
+    blade_damping: Mapping[str, float] = option(factory=lambda: dict(XROTOR_DAMPING), ge=0.0,
+                                                lt=1.0, doc="blade modal damping during the "
+                                                "torque procedures (ADAMS' 1 %, as D2.6)")
+    ramp_revolutions: float = option(1.5, gt=0.0)
+    settle_damping: float = option(10.0, ge=1.0, doc="damping factor during the settling")
+    settle_revolutions: int = option(6, ge=0)
+    min_revolutions: int = option(12, ge=1)
+    max_revolutions: int = option(40, ge=1)
+    periodic_tol: float = option(0.001, gt=0.0, doc="relative change of the periodic mean")
+    average_revolutions: int = option(6, ge=1)
+    free_revolutions: float = option(5.0, gt=0.0)
+    speed_tol: float = option(0.002, gt=0.0, doc="relative free-run speed error accepted")
+    max_iterations: int = option(6, ge=1)
+    output_dt_s: float = option(0.05, gt=0.0, unit="s", doc="recorded torque and speed histories")
+    compare_models: tuple[str, ...] = option(("rigid",), choices=("rigid", "cms", "beam"),
+                                             doc="rigid-vs-flexible: the models beside the "
+                                                 "blade's")
+
+    def _check(self):
+        if self.min_revolutions < self.average_revolutions:
+            raise DefinitionError("must be >= average_revolutions", None, "min_revolutions",
+                                  self.min_revolutions)
+        if self.max_revolutions < self.min_revolutions:
+            raise DefinitionError("must be >= min_revolutions", None, "max_revolutions",
+                                  self.max_revolutions)
+
+
+@dataclass(frozen=True)
+class RunConfig(Config):
+    """One run: turbine, structure, drive, wind, aerodynamics, outputs, procedure (SI units)."""
+
+    name: str = option("case", doc="case name (sweeps append their values)")
+    turbine: TurbineRef = option(TurbineRef())
+    structure: StructureConfig = option(StructureConfig())
+    drive: DriveConfig = option(DriveConfig())
+    wind: WindConfig = option(WindConfig())
+    aero: AeroConfig = option(AeroConfig())
+    outputs: OutputConfig = option(OutputConfig())
+    procedure: ProcedureConfig = option(ProcedureConfig())
+    duration_s: float = option(60.0, gt=0.0, unit="s", doc="simulated time (simulate)")
+    time_step_s: float | None = option(None, gt=0.0, unit="s",
+                                       doc="time step; default per turbine kind and model")
+    seed: int | None = option(None, doc="random seed (turbulence)")
+
+    def _check(self):
+        if self.time_step_s is not None and self.time_step_s > self.duration_s:
+            raise DefinitionError("longer than duration_s", None, "time_step_s",
+                                  self.time_step_s)
+
+
+def default_time_step(config: RunConfig, kind: str) -> float:
+    """The step [s] when none is given: HAWT 0.02; VAWT 0.04 for tabulated loads on rigid or
+    cms blades, 0.02 for live streamtube loads and beam blades (docs/xrotor.md)."""
+    if kind == "hawt":
+        return 0.02
+    fine = config.aero.model == "streamtube" or config.structure.blade.model == "beam"
+    return 0.02 if fine else 0.04
+
+
+def check_for_turbine(config: RunConfig, kind: str, source: str | None = None) -> None:
+    """Rules that depend on the turbine kind ('hawt' or 'vawt'); raises DefinitionError."""
+    def bad(msg, field, value):
+        raise DefinitionError(msg, source, field, value)
+    allowed = [m for m in COUPLINGS if kind in COUPLINGS.get(m)]
+    if config.aero.model not in allowed:
+        bad(f"not available for a {kind.upper()}; choose one of {allowed}", "aero.model",
+            config.aero.model)
+    if kind == "vawt":
+        if config.wind.direction_deg != 0.0:
+            bad("a yaw misalignment is for HAWTs", "wind.direction_deg",
+                config.wind.direction_deg)
+        if config.drive.pitch_file is not None or config.drive.pitch_deg != 0.0:
+            bad("the X-Rotor's blade pitch is in its definition", "drive.pitch_deg",
+                config.drive.pitch_deg)
+        if config.structure.blade.model == "beam" and (config.time_step_s or 0.0) > 0.02:
+            bad("beam blades need time_step_s <= 0.02 s", "time_step_s", config.time_step_s)
+    if config.procedure.kind != "simulate":
+        if kind != "vawt":
+            bad("the torque procedures are for VAWT rotors", "procedure.kind",
+                config.procedure.kind)
+        if config.aero.model == "none":
+            bad("the torque procedures need aerodynamic loads", "aero.model", "none")
+        if config.wind.kind != "uniform":
+            bad("the torque procedures run in steady uniform wind", "wind.kind",
+                config.wind.kind)
+
+
+def resolve_paths(config: RunConfig, folder: Path, source: str | None = None) -> RunConfig:
+    """Relative file paths (turbine folder, wind and pitch series, load table) made absolute
+    against ``folder`` and checked to exist."""
+
+    def existing(value, field):
+        p = Path(value) if Path(value).is_absolute() else folder / value
+        if not p.is_file():
+            raise DefinitionError("file not found", source, field, str(p))
+        return str(p)
+    try:
+        turbine = resolve(config.turbine.name)
+    except DefinitionError:
+        turbine = resolve(folder / config.turbine.name)
+    changes = {"turbine": config.turbine.replace(name=str(turbine.parent))}
+    if config.wind.file is not None:
+        changes["wind"] = config.wind.replace(file=existing(config.wind.file, "wind.file"))
+    if config.drive.pitch_file is not None:
+        changes["drive"] = config.drive.replace(
+            pitch_file=existing(config.drive.pitch_file, "drive.pitch_file"))
+    if config.aero.table is not None:
+        changes["aero"] = config.aero.replace(table=existing(config.aero.table, "aero.table"))
+    return config.replace(**changes)
+
