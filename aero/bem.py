@@ -297,21 +297,33 @@ def _state(el: Elements, phi, opt: BEMOptions):
     return res, st
 
 
-def _state_raw(el: Elements, phi, opt: BEMOptions):
-    r = el.rotor
+def momentum_factors(phi, cl, cd, sigma, radius, rotor, opt: BEMOptions,
+                     sin_floor: float = 1e-12):
+    """The blade-element / momentum kernel shared by the steady solver and the time domain:
+    at inflow angle ``phi`` [rad] with lift and drag coefficients ``cl``, ``cd``, local
+    solidity ``sigma`` and ``radius`` [m], Ning's k = sigma c_n / (4 F sin^2 phi) and
+    k' = sigma c_t / (4 F sin phi cos phi), Prandtl's F and the momentum-branch axial
+    induction of the high-induction model. ``sin_floor`` keeps sin(phi) off zero.
+    Returns (sin phi, cos phi, F, k, k', a_momentum)."""
     s, c = np.sin(phi), np.cos(phi)
-    alpha = el.alpha(phi)
-    cl, cd, cm = r.polars(alpha)
     cdi = cd if opt.drag_in_induction else 0.0
     cn = cl * c + cdi * s
     ct = cl * s - cdi * c
-    F = prandtl(r.blades, el.radius, r.tip_radius, r.hub_radius, s, opt.tip_loss, opt.hub_loss)
-    s_safe = np.where(np.abs(s) < 1e-12, 1e-12, s)
-    k = el.sigma * cn / (4 * F * s_safe**2)
-    kp = el.sigma * ct / (4 * F * s_safe * c)
+    F = prandtl(rotor.blades, radius, rotor.tip_radius, rotor.hub_radius, s, opt.tip_loss,
+                opt.hub_loss)
+    s_safe = np.where(np.abs(s) < sin_floor, sin_floor, s)
+    k = sigma * cn / (4 * F * s_safe**2)
+    kp = sigma * ct / (4 * F * s_safe * c)
     if not opt.wake_rotation:
         kp = np.zeros_like(kp)
-    a_mom = axial_induction(k, F, opt.high_induction)
+    return s, c, F, k, kp, axial_induction(k, F, opt.high_induction)
+
+
+def _state_raw(el: Elements, phi, opt: BEMOptions):
+    r = el.rotor
+    alpha = el.alpha(phi)
+    cl, cd, cm = r.polars(alpha)
+    s, c, F, k, kp, a_mom = momentum_factors(phi, cl, cd, el.sigma, el.radius, r, opt)
     a = np.where(phi > 0, a_mom, np.where(k > 1, k / np.where(k == 1, 2.0, k - 1), 0.0))
     ap = kp / np.where(np.abs(1 - kp) < 1e-12, 1e-12, 1 - kp)
     lam = el.Vy / np.where(np.abs(el.Vx) < 1e-12, 1e-12, el.Vx)

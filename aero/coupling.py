@@ -28,9 +28,8 @@ from turbines.registry import Registry
 from .bem import (
     BEMOptions,
     RotorGeometry,
-    axial_induction,
+    momentum_factors,
     pitt_peters_factor,
-    prandtl,
     skew_geometry,
     turning,
 )
@@ -135,7 +134,7 @@ class UnsteadyBEM:
             if not dev < 1e-6:
                 raise ValueError(f"rotation: station frames must be orthonormal (max |R^T R - I| "
                                  f"= {dev:.3g})")
-            self.W = np.zeros(Vx.shape + (2,))
+            self.W = np.zeros((*Vx.shape, 2))
             if self.warm_start:
                 self._warm_start(rotation, Vx, Vy, e_n, e_t, e_s, radius)
             self.W_int = self.W.copy()
@@ -248,19 +247,11 @@ class UnsteadyBEM:
         """Quasi-steady induced velocities (normal, tangential) from blade element / momentum."""
         r, opt = self.rotor, self.options
         with np.errstate(divide="ignore", invalid="ignore"):
-            s, c = np.sin(phi), np.cos(phi)
-            cdi = cd if opt.drag_in_induction else 0.0
-            cn = cl * c + cdi * s
-            ct = cl * s - cdi * c
-            F = prandtl(r.blades, radius, r.tip_radius, r.hub_radius, s, opt.tip_loss,
-                        opt.hub_loss)
             sigma = (r.blades / (2 * np.pi)) * r.chord / np.maximum(radius, 1e-6)
-            s_safe = np.where(np.abs(s) < 1e-6, 1e-6, s)
-            k = sigma * cn / (4 * F * s_safe**2)
-            kp = sigma * ct / (4 * F * s_safe * c)
-            if not opt.wake_rotation:
-                kp = np.zeros_like(kp)
-            a_mom = axial_induction(k, F, opt.high_induction)
+            # the steady solver's kernel; sin(phi) floored higher here (a moving blade may
+            # pass phi = 0), and no propeller-brake branch below phi = 0
+            _, _, _, _, kp, a_mom = momentum_factors(phi, cl, cd, sigma, radius, r, opt,
+                                                     sin_floor=1e-6)
             a = np.where(phi > 0, a_mom, 0.0)
             ap = np.where(np.abs(1 - kp) > 1e-6, kp / (1 - kp), 0.0)
         # NaN (0/0 where phi or its cosine vanish) -> 0, then bounded (as np.nan_to_num and
@@ -269,7 +260,7 @@ class UnsteadyBEM:
         ap = np.minimum(np.maximum(np.where(ap == ap, ap, 0.0), -0.5), 0.5)
         moving = turning(Vx, Vy)                 # no induction where the blade does not turn
         a, ap = a * moving, ap * moving
-        out = np.empty(a.shape + (2,))
+        out = np.empty((*a.shape, 2))
         out[..., 0] = a * Vx
         out[..., 1] = ap * Vy
         return out

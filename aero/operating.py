@@ -35,9 +35,9 @@ def optimum(rotor: RotorGeometry, options: BEMOptions = BEMOptions(), wind: floa
     i, j = np.unravel_index(np.argmax(grid), grid.shape)
     lam, pit = lams[i], pitches[j]
     for _ in range(2):
-        lam = minimize_scalar(lambda l: -cp(l, pit), bounds=(lam - 0.5, lam + 0.5),
+        lam = minimize_scalar(lambda l, pit=pit: -cp(l, pit), bounds=(lam - 0.5, lam + 0.5),
                               method="bounded", options={"xatol": 1e-3}).x
-        pit = minimize_scalar(lambda p: -cp(lam, p), bounds=(pit - np.radians(1.0),
+        pit = minimize_scalar(lambda p, lam=lam: -cp(lam, p), bounds=(pit - np.radians(1.0),
                                                              pit + np.radians(1.0)),
                               method="bounded", options={"xatol": 1e-5}).x
     return Optimum(float(lam), float(pit), float(cp(lam, pit)))
@@ -70,8 +70,8 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
             pitch = best.pitch
         else:
             w = w_rat
-            pitch = brentq(lambda p: elec(v, w, p) - p_rated, best.pitch, np.radians(45.0),
-                           xtol=1e-7)
+            pitch = brentq(lambda p, v=v, w=w: elec(v, w, p) - p_rated, best.pitch,
+                           np.radians(45.0), xtol=1e-7)
         r = solve(rotor, v, w, pitch, options=options)
         points.append({"wind_speed_m_s": v, "rotor_speed_rpm": w * 30 / np.pi,
                        "pitch_deg": float(np.degrees(pitch)), "tsr": r.tsr,

@@ -299,7 +299,7 @@ class ReynoldsPolars:
         wa = (x - i)[..., None]
         if len(self._log) == 1:
             j = np.zeros(alpha.shape, int)
-            wr = np.zeros(alpha.shape + (1,))
+            wr = np.zeros((*alpha.shape, 1))
         else:
             j = np.clip(np.searchsorted(self._log, lr, side="right") - 1, 0, len(self._log) - 2)
             wr = ((lr - self._log[j]) / (self._log[j + 1] - self._log[j]))[..., None]

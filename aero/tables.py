@@ -4,7 +4,8 @@ For each load point of each blade group the table holds, per unit blade length, 
 force ``fn`` [N/m] along the outward section normal n, the tangential force ``ft`` [N/m] along
 the direction of motion and the pitching moment ``m`` [N m/m] about the blade's span axis z_b
 (root to tip, right-handed), as surfaces over the blade azimuth psi_b (the azimuth of the
-blade's own azimuth plane, :mod:`turbines.definition.frames`) and the wind speed. Evaluation is periodic
+blade's own azimuth plane, :mod:`turbines.definition.frames`) and the wind speed. Evaluation is
+periodic
 linear in azimuth and linear in wind speed; multiplying by each point's effective length gives
 the point loads.
 

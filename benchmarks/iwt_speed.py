@@ -9,7 +9,8 @@ import time
 
 from turbines import load_turbine
 from turbines.structure.bodies import BodyOptions
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.drive import Drive
+from turbines.structure.hawt import TurbineModel, TurbineOptions
 
 CASES = [("cms blades (8 modes + 3 static)", BodyOptions(model="cms"), 0.02),
          ("beam blades, 16 elements", BodyOptions(model="beam", n_elements=16), 0.02),
@@ -25,7 +26,7 @@ def main(duration=60.0):
         for out_dt in (0.05, 0.1, duration):
             t0 = time.perf_counter()
             model = TurbineModel(defn, TurbineOptions(blade=blade,
-                                                      rotor=RotorMode("imposed", 10.0)))
+                                                      rotor=Drive("imposed", 10.0)))
             t1 = time.perf_counter()
             df = model.run(duration, h=h, output_dt=out_dt)
             t2 = time.perf_counter()

@@ -16,7 +16,7 @@ from aero.tables import read_load_tables, streamtube_tables
 from turbines import load_turbine
 from turbines.errors import DefinitionError
 from turbines.registry import Registry
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.hawt import TurbineModel, TurbineOptions
 from turbines.structure.vawt import VawtModel, VawtOptions
 
 from .config import RunConfig, check_for_turbine, default_time_step
@@ -38,12 +38,6 @@ def series(path, column):
     return df["time_s"].to_numpy(float), df[column].to_numpy(float)
 
 
-def _torque_law(drive):
-    """Generator / resistant torque [N m]: constant, or torque_nm + k omega^2."""
-    q0, k = drive.torque_nm, drive.torque_k_nm_s2
-    return q0 if k == 0 else (lambda w: q0 + k * w * w)
-
-
 @TURBINE_KINDS.decorator("hawt")
 def build_hawt(config: RunConfig, defn):
     """The HAWT model (:class:`TurbineModel`) and its BEM coupling."""
@@ -52,12 +46,10 @@ def build_hawt(config: RunConfig, defn):
     if d.pitch_file is not None:
         t, p = series(d.pitch_file, "pitch_deg")
         pitch = lambda x: float(np.interp(x, t, p))  # noqa: E731
-    speed = d.speed(defn.operation.rated_rotor_speed_rpm) * 30 / np.pi
     model = TurbineModel(defn, TurbineOptions(
         blade=s.blade, tower=None if s.tower.model == "rigid" else s.tower, gravity=s.gravity,
         pitch_deg=pitch, spectral_radius=s.spectral_radius, threads=s.threads or 2,
-        rotor=RotorMode(d.mode, speed, ramp_s=d.ramp_s, generator_torque=_torque_law(d),
-                        azimuth_deg=0.0)))
+        rotor=d))
     a = config.aero
     if a.model == "none":
         return model, None
@@ -104,12 +96,9 @@ def load_tables(config: RunConfig, defn, omega: float, points: dict):
 def build_vawt(config: RunConfig, defn):
     """The VAWT model (:class:`VawtModel`) and its tabulated or streamtube coupling."""
     d, s, a = config.drive, config.structure, config.aero
-    omega = d.omega(defn.rotor_speed_rpm) if d.mode != "parked" else 0.0
     design = d.speed(defn.rotor_speed_rpm)
-    model = VawtModel(defn, VawtOptions(
-        blade=s.blade, omega_rad_s=omega, imposed=d.mode != "free",
-        ramp_s=d.ramp_s if d.mode == "imposed" else 0.0, resistant_torque_nm=d.torque_nm,
-        resistant_torque_k=d.torque_k_nm_s2, gravity=s.gravity, threads=s.threads or 1))
+    model = VawtModel(defn, VawtOptions(blade=s.blade, drive=d, gravity=s.gravity,
+                                        threads=s.threads or 1))
     if a.model == "none":
         return model, None
     h = config.time_step_s or default_time_step(config, "vawt")

@@ -35,6 +35,10 @@ SWEEP_TAGS = {"wind.speed_m_s": "wind", "structure.blade.model": "blade",
               "turbine.variant": "variant", "drive.speed_rpm": "rotor", "seed": "seed"}
 
 
+#: fields that replace each other: a swept one drops the other from the base case
+ALTERNATIVES = {"drive.speed_rpm": "drive.omega_rad_s", "drive.omega_rad_s": "drive.speed_rpm"}
+
+
 def _leaf_paths() -> set[str]:
     return {r["path"] for r in RunConfig.describe() if "config" not in r}
 
@@ -71,6 +75,9 @@ def expand(data: Mapping, source: str) -> list[dict]:
         d = copy.deepcopy(base)
         tags = []
         for k, v in zip(keys, combo):
+            if k in ALTERNATIVES:
+                section, other = ALTERNATIVES[k].rsplit(".", 1)
+                d.get(section, {}).pop(other, None)
             _set(d, k, v, source)
             tags.append(f"{SWEEP_TAGS.get(k, k.split('.')[-1])}-{v}")
         d["name"] = "_".join([str(base.get("name", "case")), *tags])

@@ -118,7 +118,8 @@ def _range(text: str, name: str):
     try:
         parts = [float(p) for p in text.split(":")]
     except ValueError:
-        raise SystemExit(f"flexrotor: {name} must be START:STOP:STEP or a number, got {text!r}")
+        raise SystemExit(f"flexrotor: {name} must be START:STOP:STEP or a number, "
+                         f"got {text!r}") from None
     if len(parts) == 1:
         return np.array(parts)
     if len(parts) != 3 or parts[2] <= 0 or parts[1] < parts[0]:
@@ -203,8 +204,9 @@ def _tables(args) -> int:
                              n_azimuth=args.azimuth_points // 2)
     path = tabs.write(args.out)
     n = sum(len(t.arc) for t in tabs.groups.values())
-    print(f"wrote {path}: {n} load points per blade set, {len(next(iter(tabs.groups.values())).wind)}"
-          f" wind speeds, {args.azimuth_points} azimuths")
+    n_wind = len(next(iter(tabs.groups.values())).wind)
+    print(f"wrote {path}: {n} load points per blade set, {n_wind} wind speeds, "
+          f"{args.azimuth_points} azimuths")
     return 0
 
 

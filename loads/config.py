@@ -35,8 +35,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from aero.bem import BEMOptions
 from aero.coupling import INFLOW_MODELS
 from aero.vawt import STREAMTUBE_MODELS
@@ -44,6 +42,7 @@ from turbines import resolve
 from turbines.errors import DefinitionError
 from turbines.registry import Registry
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.drive import Drive
 from turbines.typed import Config, option
 
 #: aerodynamic load sources (couplings) by turbine kind; :mod:`loads.build` registers builders
@@ -87,40 +86,14 @@ class StructureConfig(Config):
 
 
 @dataclass(frozen=True)
-class DriveConfig(Config):
-    """The rotor degree of freedom and the pitch, for both turbine kinds."""
+class DriveConfig(Drive):
+    """The rotor drive (:class:`turbines.structure.drive.Drive`, both turbine kinds) plus the
+    pitch and the controller slot."""
 
-    mode: str = option("imposed", choices=("imposed", "free", "parked"),
-                       doc="imposed speed (constraint torque recorded), free against a torque "
-                           "law, or parked")
-    speed_rpm: float | None = option(None, ge=0.0, unit="rpm",
-                                     doc="imposed or initial speed; default the definition's "
-                                         "rated (HAWT) or design (VAWT) speed")
-    omega_rad_s: float | None = option(None, ge=0.0, unit="rad/s",
-                                       doc="the same speed in rad/s (instead of speed_rpm)")
-    ramp_s: float = option(0.0, ge=0.0, unit="s", doc="imposed: smooth ramp from rest")
-    torque_nm: float = option(0.0, unit="N m", doc="free: constant part of the resistant torque")
-    torque_k_nm_s2: float = option(0.0, ge=0.0, unit="N m s^2",
-                                   doc="free: resistant torque k omega^2")
     pitch_deg: float = option(0.0, unit="deg", doc="HAWT: fixed collective pitch")
     pitch_file: str | None = option(None, doc="HAWT: CSV with time_s, pitch_deg (instead)")
     controller: str | None = option(None, choices=CONTROLLERS,
                                     doc="closed-loop controller (none registered yet)")
-
-    def _check(self):
-        if self.speed_rpm is not None and self.omega_rad_s is not None:
-            raise DefinitionError("give speed_rpm or omega_rad_s, not both", None,
-                                  "omega_rad_s", self.omega_rad_s)
-
-    def speed(self, default_rpm: float) -> float:
-        """The configured speed [rad/s] (``default_rpm`` [rpm] when none is given)."""
-        if self.omega_rad_s is not None:
-            return self.omega_rad_s
-        return (default_rpm if self.speed_rpm is None else self.speed_rpm) * np.pi / 30.0
-
-    def omega(self, default_rpm: float) -> float:
-        """Target (imposed) or initial (free) speed [rad/s]; 0 when parked."""
-        return 0.0 if self.mode == "parked" else self.speed(default_rpm)
 
 
 @dataclass(frozen=True)
@@ -197,7 +170,7 @@ class ProcedureConfig(Config):
     blade_damping: Mapping[str, float] = option(factory=lambda: dict(XROTOR_DAMPING), ge=0.0,
                                                 lt=1.0, doc="blade modal damping during the "
                                                 "torque procedures (ADAMS' 1 %, as D2.6)")
-    ramp_revolutions: float = option(1.5, gt=0.0)
+    ramp_revolutions: float = option(1.5, ge=0.0)
     settle_damping: float = option(10.0, ge=1.0, doc="damping factor during the settling")
     settle_revolutions: int = option(6, ge=0)
     min_revolutions: int = option(12, ge=1)

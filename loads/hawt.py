@@ -7,6 +7,7 @@ import pandas as pd
 
 from aero.bem import BEMOptions
 from aero.coupling import UnsteadyBEM
+from turbines.channels import Channel, ChannelSet
 from turbines.structure.bodies import BodyOptions
 from turbines.structure.hawt import TurbineModel
 
@@ -19,10 +20,11 @@ from .config import (
     TurbineRef,
     WindConfig,
 )
+from .coupling import Coupling
 from .wind import WindField
 
 
-class AeroCoupling:
+class AeroCoupling(Coupling):
     """The pre-step update: read blade states, compute BEM loads, apply them.
 
     Exudyn holds the loads constant over the step, which acts like their value at mid-step.
@@ -36,9 +38,23 @@ class AeroCoupling:
     (tests/test_coupling.py, docs/aero-hawt.md).
     """
 
+    CHANNELS = ChannelSet([
+        Channel("rotorThrust", "N", "aerodynamic thrust along the shaft"),
+        Channel("aeroTorque", "N m", "aerodynamic torque about the shaft: moments of the forces "
+                "and the airfoil pitching moments"),
+        Channel("aeroPower", "W", "aerodynamic torque times rotor speed"),
+        Channel("hubWindSpeed", "m/s", "free wind speed at hub height"),
+        Channel("stalledFraction", "-", "share of elements beyond their static stall angle"),
+        Channel("alpha_*", "rad", "angle of attack, blade_arc"),
+        Channel("axialInduction_*", "-", "axial induction factor, blade_arc"),
+        Channel("normalForce_*", "N/m", "force per length normal to the rotor plane, blade_arc"),
+        Channel("tangentialForce_*", "N/m", "force per length in the rotor plane, blade_arc"),
+    ])
+
     def __init__(self, model: TurbineModel, aero: UnsteadyBEM, wind: WindField,
                  midstep: bool = True, station_blades: tuple = (1,)):
-        self.model, self.aero, self.wind, self.midstep = model, aero, wind, midstep
+        super().__init__(midstep)
+        self.model, self.aero, self.wind = model, aero, wind
         bad = [b for b in station_blades if not (isinstance(b, int) and 1 <= b <= model.n_blades)]
         if bad:
             raise ValueError(f"station_blades: blade numbers run from 1 to {model.n_blades} "
@@ -46,10 +62,7 @@ class AeroCoupling:
         self.station_blades = tuple(station_blades)
         self.forces = None
 
-    def __call__(self, model: TurbineModel, t: float) -> None:
-        h = model.step_size                      # 0 at the update after a run's last step
-        lead = 0.5 * h if self.midstep else 0.0
-        t_eval = t - h + lead                    # the hook's state is the step's start
+    def update(self, model: TurbineModel, t_eval: float, lead: float) -> None:
         st = model.blade_state_arrays(lead)
         pos, rot, vel = st.position, st.rotation, st.velocity
         axis = model.shaft_axis
@@ -70,19 +83,19 @@ class AeroCoupling:
         f, p = self.forces, self.positions
         thrust = float((f @ self.axis).sum())
         torque = float(((np.cross(p - self.hub, f) + self.moments) @ self.axis).sum())
-        out = {"rotorThrust": (thrust, "N"), "aeroTorque": (torque, "N m"),
-               "aeroPower": (torque * model.rotor_speed(), "W"),
-               "hubWindSpeed": (self.wind.hub_speed(self.time), "m/s"),
-               "stalledFraction": (self.aero.stalled_fraction, "-")}
+        out = {"rotorThrust": thrust, "aeroTorque": torque,
+               "aeroPower": torque * model.rotor_speed(),
+               "hubWindSpeed": self.wind.hub_speed(self.time),
+               "stalledFraction": self.aero.stalled_fraction}
         fl = self.aero.flow
         for b in self.station_blades:
             for j, arc in enumerate(model.load_stations.arc):
                 tag = f"{b}_{arc:.1f}m"
-                out[f"alpha_{tag}"] = (float(fl.alpha[b - 1, j]), "rad")
-                out[f"axialInduction_{tag}"] = (float(fl.a[b - 1, j]), "-")
-                out[f"normalForce_{tag}"] = (float(fl.Np[b - 1, j]), "N/m")
-                out[f"tangentialForce_{tag}"] = (float(fl.Tp[b - 1, j]), "N/m")
-        return out
+                out[f"alpha_{tag}"] = float(fl.alpha[b - 1, j])
+                out[f"axialInduction_{tag}"] = float(fl.a[b - 1, j])
+                out[f"normalForce_{tag}"] = float(fl.Np[b - 1, j])
+                out[f"tangentialForce_{tag}"] = float(fl.Tp[b - 1, j])
+        return self.CHANNELS.with_units(out)
 
 
 def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,

@@ -93,7 +93,7 @@ def torque_azimuth_plot(curves: dict, path, title: str = "") -> Path:
     per label (D2.6 Figure 20); ``curves`` maps a label to a :func:`torque_vs_azimuth` frame,
     and optionally ``(frame, mean torque [N m])`` to draw the extracted mean as well."""
     fig, ax = plt.subplots(figsize=(7, 4))
-    for i, (label, item) in enumerate(curves.items()):
+    for _i, (label, item) in enumerate(curves.items()):
         df, mean = item if isinstance(item, tuple) else (item, None)
         line, = ax.plot(df["azimuth_d26_deg"], df["driveTorque"] / 1e3, label=label)
         if mean is not None:

@@ -15,7 +15,7 @@ def azimuth_bins(df: pd.DataFrame, channels, azimuth: str = "rotorAzimuth",
     if not 0 < bin_deg <= 360:
         raise ValueError(f"bin_deg must lie in (0, 360] (got {bin_deg})")
     channels = [channels] if isinstance(channels, str) else list(channels)
-    missing = [c for c in [azimuth] + channels if c not in df.columns]
+    missing = [c for c in [azimuth, *channels] if c not in df.columns]
     if missing:
         raise KeyError(f"no channel {missing[0]!r}; channels: {list(df.columns)[:8]}...")
     az = np.mod(np.degrees(df[azimuth].to_numpy(float)), 360.0)

@@ -25,15 +25,20 @@ over the periodic revolutions, tip deflections.
 from __future__ import annotations
 
 import time as _time
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from aero.tables import LoadTables, streamtube_tables
 from turbines import load_turbine
+from turbines.errors import DefinitionError
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.drive import Drive
 from turbines.structure.vawt import VawtModel, VawtOptions, rotor_mass_properties
+from turbines.typed import Config, option
 
 from .config import XROTOR_DAMPING
 from .post import azimuth_bins
@@ -41,7 +46,7 @@ from .vawt import make_coupling
 
 
 @dataclass(frozen=True)
-class TorqueCase:
+class TorqueCase(Config):
     """An imposed-rotation torque extraction.
 
     ``blade`` body model, ``loads`` 'tables' (generated from the streamtube model unless
@@ -59,44 +64,40 @@ class TorqueCase:
     change suddenly).
     """
 
-    turbine: str = "xrotor"
-    variant: str | None = None
-    blade: str = "cms"
-    wind: float = 12.5
-    omega: float = 0.83
-    loads: str = "tables"
-    tables: LoadTables | None = None
-    frame: str = "deformed"
-    gravity: bool = True
-    damping: dict = field(default_factory=lambda: dict(XROTOR_DAMPING))
-    mode_damping: tuple = ()
-    static_order: int = 1
-    h: float | None = None
-    ramp_revolutions: float = 1.5
-    settle_damping: float = 10.0
-    settle_revolutions: int = 6
-    min_revolutions: int = 12
-    max_revolutions: int = 40
-    periodic_tol: float = 0.001
-    average_revolutions: int = 6
-    free_revolutions: float = 5.0
-    speed_tol: float = 0.002
-    max_iterations: int = 6
-    output_dt: float = 0.05
+    turbine: str = option("xrotor", doc="shipped name or definition folder")
+    variant: str | None = option(None)
+    blade: str = option("cms", choices=("rigid", "cms", "beam"), doc="blade body model")
+    wind: float = option(12.5, gt=0.0, unit="m/s")
+    omega: float = option(0.83, gt=0.0, unit="rad/s")
+    loads: str = option("tables", choices=("tables", "streamtube"))
+    tables: Any = option(None, doc="LoadTables (default: generated from the streamtube model)")
+    frame: str = option("deformed", choices=("deformed", "undeformed"))
+    gravity: bool = option(True)
+    damping: Mapping[str, float] = option(factory=lambda: dict(XROTOR_DAMPING), ge=0.0, lt=1.0)
+    mode_damping: tuple[float, ...] = option((), ge=0.0, lt=1.0)
+    static_order: int = option(1, ge=1)
+    h: float | None = option(None, gt=0.0, unit="s")
+    ramp_revolutions: float = option(1.5, ge=0.0)
+    settle_damping: float = option(10.0, ge=1.0)
+    settle_revolutions: int = option(6, ge=0)
+    min_revolutions: int = option(12, ge=1)
+    max_revolutions: int = option(40, ge=1)
+    periodic_tol: float = option(0.001, gt=0.0)
+    average_revolutions: int = option(6, ge=1)
+    free_revolutions: float = option(5.0, gt=0.0)
+    speed_tol: float = option(0.002, gt=0.0)
+    max_iterations: int = option(6, ge=1)
+    output_dt: float = option(0.05, gt=0.0, unit="s")
 
-    def __post_init__(self):
+    def _check(self):
         if self.h is None:
             fine = self.loads == "streamtube" or self.blade == "beam"
             object.__setattr__(self, "h", 0.02 if fine else 0.04)
-        for name in ("wind", "omega", "h", "free_revolutions", "output_dt"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-                raise ValueError(f"TorqueCase.{name} must be a finite number > 0 (got {v!r})")
-        if self.loads not in ("tables", "streamtube"):
-            raise ValueError(f"TorqueCase.loads: unknown option {self.loads!r}; choose 'tables' "
-                             "or 'streamtube'")
-        if self.average_revolutions < 1 or self.min_revolutions < self.average_revolutions:
-            raise ValueError("need min_revolutions >= average_revolutions >= 1")
+        if self.min_revolutions < self.average_revolutions:
+            raise DefinitionError("must be >= average_revolutions", None, "min_revolutions",
+                                  self.min_revolutions)
+        if self.tables is not None and not isinstance(self.tables, LoadTables):
+            raise DefinitionError("expected LoadTables", None, "tables", type(self.tables))
 
 
 @dataclass
@@ -190,8 +191,8 @@ def _build(case: TorqueCase, h: float | None = None):
     T = 2 * np.pi / case.omega
     bopt = BodyOptions(model=case.blade, damping=case.damping, mode_damping=case.mode_damping,
                        static_order=case.static_order)
-    model = VawtModel(defn, VawtOptions(blade=bopt, omega_rad_s=case.omega, imposed=True,
-                                        ramp_s=case.ramp_revolutions * T, gravity=case.gravity))
+    model = VawtModel(defn, VawtOptions(blade=bopt, gravity=case.gravity, drive=Drive(
+        "imposed", omega_rad_s=case.omega, ramp_s=case.ramp_revolutions * T)))
     tables = case.tables
     if case.loads == "tables" and tables is None:
         tables = streamtube_tables(defn, [case.wind], case.omega,
@@ -243,7 +244,8 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         step.reset()
         status = run(T_run)
         means.append(step.q_int / (n_rev * h))
-        say(f"{case.blade}: imposed revolution {len(means)}: mean torque {means[-1] / 1e3:.1f} kN m")
+        say(f"{case.blade}: imposed revolution {len(means)}: mean torque "
+            f"{means[-1] / 1e3:.1f} kN m")
         if _periodic(means, case):
             break
     periodic = _periodic(means, case)

@@ -22,6 +22,8 @@ from aero.tables import LoadTables
 from aero.vawt import StreamtubeLoads, rotors_from_definition
 from turbines.structure.vawt import VawtModel
 
+from .coupling import Coupling
+
 FRAMES = ("deformed", "undeformed")
 
 
@@ -34,7 +36,7 @@ def _wind_of(wind):
     return lambda t: value
 
 
-class TabulatedLoads:
+class TabulatedLoads(Coupling):
     """Tabulated loads at the blade load points (see the module docstring).
 
     Parameters
@@ -60,7 +62,8 @@ class TabulatedLoads:
                  h: float = 0.0, midstep: bool = True):
         if frame not in FRAMES:
             raise ValueError(f"unknown load frame {frame!r}; choose one of {list(FRAMES)}")
-        self.model, self.frame, self.h, self.midstep = model, frame, float(h), midstep
+        super().__init__(midstep)
+        self.model, self.frame, self.h = model, frame, float(h)
         self.wind = _wind_of(wind)
         self.tables = {}
         for info in model.info:
@@ -87,9 +90,8 @@ class TabulatedLoads:
             self._cache = (wind, {g: t.at_wind(wind) for g, t in self.tables.items()})
         return self._cache[1]
 
-    def __call__(self, model: VawtModel, t: float) -> None:
-        tabs = self._at_wind(float(self.wind(t)))
-        lead = 0.5 * model.step_size if self.midstep else 0.0
+    def update(self, model: VawtModel, t_eval: float, lead: float) -> None:
+        tabs = self._at_wind(float(self.wind(t_eval)))
         psi = model.rotor_azimuth() + model.rotor_speed() * (lead if self.midstep else self.h)
         groups = (model.group_states(velocities=False, lead=lead) if self.frame == "deformed"
                   else model.reference_group_states(lead))
@@ -109,7 +111,7 @@ class TabulatedLoads:
         return [f for group in self.forces for f in group]
 
 
-class StreamtubeCoupling:
+class StreamtubeCoupling(Coupling):
     """Live streamtube loads at the deformed load points, with the structural velocities.
 
     The induction is solved by the double-multiple streamtube model for the current wind and
@@ -120,22 +122,21 @@ class StreamtubeCoupling:
 
     def __init__(self, model: VawtModel, wind, n_slices: int = 40, n_azimuth: int = 36,
                  tolerance: float = 0.005, midstep: bool = True, streamtube_model: str = "dms"):
-        self.model, self.midstep = model, midstep
+        super().__init__(midstep)
+        self.model = model
         self.wind = _wind_of(wind)
         rotors = rotors_from_definition(model.defn, n_slices)
         self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance, model=streamtube_model)
                       for g, r in zip(model.defn.groups, rotors)}
         self.forces = self.moments = None
 
-    def __call__(self, model: VawtModel, t: float) -> None:
-        h = model.step_size                      # 0 at the update after a run's last step
-        lead = 0.5 * h if self.midstep else 0.0
-        wind = float(self.wind(t - h + lead))
+    def update(self, model: VawtModel, t_eval: float, lead: float) -> None:
+        wind = float(self.wind(t_eval))
         omega = abs(model.rotor_speed())
         # the induction follows the speed in steps of 1 % of the operating speed (a ramp from
         # rest would otherwise re-solve the streamtubes at every step); the relative flow at
         # each marker always uses the actual speed
-        ref = max(model.options.omega_rad_s, 1e-6)
+        ref = max(model.omega_ref, 1e-6)
         omega_ind = max(round(omega / (0.01 * ref)) * 0.01 * ref, 0.01 * ref)
         forces, moments = [], []
         for info, st in zip(model.info, model.blade_states(lead)):

@@ -28,7 +28,8 @@ class WindField:
     def __post_init__(self):
         for name in ("speed", "shear", "hub_height"):
             v = getattr(self, name)
-            if not np.isfinite(v) or (name != "shear" and v < 0) or (name == "hub_height" and v == 0):
+            if not np.isfinite(v) or (name != "shear" and v < 0) or \
+                    (name == "hub_height" and v == 0):
                 raise ValueError(f"wind field {name} must be finite and positive, got {v!r}")
         if not (np.isfinite(self.direction) and abs(self.direction) < 0.5 * np.pi):
             raise ValueError(f"wind field direction must lie within +-pi/2 rad, got "

@@ -3,7 +3,8 @@
 Deliberately different from ``turbines.structure.beamfe``: two-node *Timoshenko* elements (linear
 interpolation of displacements and rotations, one-point shear integration), hundreds of them,
 with its own geometry code (pitch axis, prebend, twist, structural twist and centre offsets are
-re-derived here from the report's definitions, not taken from ``turbines.definition.blade_geometry``).
+re-derived here from the report's definitions, not taken from
+``turbines.definition.blade_geometry``).
 
 Kinematics (small displacement u and rotation theta of each section, body frame):
 axial strain t.u', shear strains e_i.(u_sc' - theta x t) of the shear-centre line
@@ -70,7 +71,7 @@ class ReferenceBeam:
         n = len(ax["pos"]) - 1
         self.n_el = n
         ndof = 6 * (n + 1)
-        K, M, KG_rows, S = ([] for _ in range(4))
+        K, M, _KG_rows, _S = ([] for _ in range(4))
         self._el = []
         for e in range(n):
             mid = {k: 0.5 * (v[e] + v[e + 1]) for k, v in ax.items()}

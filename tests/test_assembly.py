@@ -12,7 +12,8 @@ from reference_beam import blade_axis
 
 from turbines.definition import frames
 from turbines.structure.bodies import BodyOptions
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.drive import Drive
+from turbines.structure.hawt import TurbineModel, TurbineOptions
 from turbines.structure.modal import turbine_modes
 
 G = 9.81
@@ -54,7 +55,7 @@ def settled_mean(df, column, start):
 
 def test_yaw_bearing_moment_from_rna_weight(iwt):
     """Rigid tower and blades, parked: the yaw-bearing moment equals g sum(m x) of the RNA."""
-    model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, rotor=RotorMode("parked")))
+    model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, rotor=Drive("parked")))
     df = model.run(4.0, h=0.02)
     hand = rna_moment_about_tower_top(iwt)
     assert hand < 0                                    # rotor overhang upwind dominates
@@ -71,14 +72,15 @@ def stiff_tower(defn, factor=1e3):
 def test_tower_base_moment_from_rna_weight(iwt):
     """A (very) stiff flexible tower, parked: base moment = RNA weight x overhang (the tower's own
     weight acts on its axis) within 1 %."""
-    model = TurbineModel(stiff_tower(iwt), TurbineOptions(blade=RIGID, rotor=RotorMode("parked")))
-    df = model.run(3.0, h=0.01, output_dt=0.01)      # every step: the ~8 Hz transient must not alias
+    model = TurbineModel(stiff_tower(iwt), TurbineOptions(blade=RIGID, rotor=Drive("parked")))
+    df = model.run(3.0, h=0.01, output_dt=0.01)   # every step: the ~8 Hz transient must not alias
     assert settled_mean(df, "towerBottom_bendingMoment_My", 1.0) == pytest.approx(
         rna_moment_about_tower_top(iwt), rel=0.01)
     # the flexible tower adds the P-delta moment of the deflected RNA (a few per cent)
-    flex = TurbineModel(iwt, TurbineOptions(blade=RIGID, rotor=RotorMode("parked"))).run(
+    flex = TurbineModel(iwt, TurbineOptions(blade=RIGID, rotor=Drive("parked"))).run(
         6.0, h=0.02)
-    ratio = settled_mean(flex, "towerBottom_bendingMoment_My", 2.0) / rna_moment_about_tower_top(iwt)
+    ratio = (settled_mean(flex, "towerBottom_bendingMoment_My", 2.0)
+             / rna_moment_about_tower_top(iwt))
     assert 1.0 < ratio < 1.15
 
 
@@ -87,7 +89,7 @@ def test_blade_root_moments_gravity_and_centrifugal(iwt):
     moments against a hand integration of gravity and centrifugal load over the blade."""
     omega = 10 * np.pi / 30
     model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None,
-                                             rotor=RotorMode("imposed", 10.0)))
+                                             rotor=Drive("imposed", 10.0)))
     df = model.run(6.0, h=0.01, output_dt=0.25)
     lay = iwt.layout
     tilt, cone = np.radians(lay.shaft_tilt_deg), np.radians(lay.cone_deg)
@@ -110,7 +112,7 @@ def test_free_rotor_decelerates_with_generator_torque(iwt):
     J the rotor's inertia about the shaft (hub, generator rotor, rigid blades)."""
     Q = 2e6
     model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, gravity=False,
-                                             rotor=RotorMode("free", 10.0, generator_torque=Q)))
+                                             rotor=Drive("free", 10.0, torque_nm=Q)))
     df = model.run(3.0, h=0.01, output_dt=0.1)
     rates = np.polyfit(df["time"], df["rotorSpeed"], 1)[0]
     m, p = blade_mass_points(iwt.blade)
@@ -129,9 +131,10 @@ def test_free_rotor_decelerates_with_generator_torque(iwt):
 def test_pitch_time_function_turns_the_blades(iwt):
     """A pitch schedule through the pitch bearing: the blade root frame follows the report's
     pitch definition (x_b towards upwind for positive pitch)."""
-    pitch = lambda t: 10.0 * min(t / 1.0, 1.0)
+    def pitch(t):
+        return 10.0 * min(t / 1.0, 1.0)
     model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, gravity=False,
-                                             rotor=RotorMode("parked"), pitch_deg=pitch))
+                                             rotor=Drive("parked"), pitch_deg=pitch))
     model.run(1.5, h=0.01)
     lay = iwt.layout
     r_sb, _ = frames.blade_root_in_shaft(0.0, lay.hub_radius_m, np.radians(lay.cone_deg),
@@ -146,7 +149,7 @@ def test_imposed_speed_gravity_torque(iwt):
     """Flexible tower and blades, smooth ramp to 10 rpm, gravity only: over whole revolutions the
     mean shaft torque vanishes and its 1P content cancels between the blades, while each blade
     root carries the 1P gravity moment m g r_cg cos(tilt)."""
-    model = TurbineModel(iwt, TurbineOptions(rotor=RotorMode("imposed", 10.0, ramp_s=20.0)))
+    model = TurbineModel(iwt, TurbineOptions(rotor=Drive("imposed", 10.0, ramp_s=20.0)))
     df = model.run(56.0, h=0.02, output_dt=0.02)
     rev = df[(df["time"] >= 26.0 - 1e-9) & (df["time"] < 56.0 - 1e-9)]     # 5 revolutions
     t = rev["time"].to_numpy()
@@ -206,7 +209,7 @@ def test_shaft_torque_from_driving_loads(iwt):
     torque (positive = the rotor delivers it to the drive) and the root in-plane moment carries
     its share."""
     model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, gravity=False,
-                                             rotor=RotorMode("imposed", 6.0)))
+                                             rotor=Drive("imposed", 6.0)))
     q_per_m = 2000.0                                      # N/m along the local chord line
 
     def drive(m, t):
@@ -236,13 +239,13 @@ def test_sectional_loads_against_outboard_weight(iwt):
     at s = 0 they equal the root loads."""
     sections = (0.0, 20.0, 40.0, 60.0)
     model = TurbineModel(iwt, TurbineOptions(blade=RIGID, tower=None, section_stations=sections,
-                                             rotor=RotorMode("parked", azimuth_deg=90.0)))
+                                             rotor=Drive("parked", azimuth_deg=90.0)))
     df = model.run(0.2, h=0.02, output_dt=0.1)
     row = df.iloc[-1]
     m, p = blade_mass_points(iwt.blade, 2000)
     arc = np.linspace(0, iwt.blade.arc_length_m, 2001)
     lay = iwt.layout
-    r_sb, o_sb = frames.blade_root_in_shaft(np.pi / 2, lay.hub_radius_m, np.radians(lay.cone_deg))
+    r_sb, _o_sb = frames.blade_root_in_shaft(np.pi / 2, lay.hub_radius_m, np.radians(lay.cone_deg))
     R_gb = frames.rot_y(np.radians(lay.shaft_tilt_deg)) @ r_sb       # global <- blade root
     g_b = R_gb.T @ np.array([0.0, 0.0, -G])                           # gravity in root axes
     ref_pts = model._stations.point                                   # body frame points
@@ -266,7 +269,7 @@ def test_ancf_bodies_are_refused_for_time_integration():
     """ANCF beams have a singular mass matrix in Exudyn 1.13 (their run used to end in
     'diverged at t = 0.1 s'); the options say so before anything is built."""
     from turbines import DefinitionError
-    with pytest.raises(DefinitionError, match="blade.model.*ancf"):
+    with pytest.raises(DefinitionError, match=r"blade\.model.*ancf"):
         TurbineOptions(blade=BodyOptions(model="ancf"))
-    with pytest.raises(DefinitionError, match="tower.model.*ancf"):
+    with pytest.raises(DefinitionError, match=r"tower\.model.*ancf"):
         TurbineOptions(tower=BodyOptions(model="ancf"))

@@ -32,7 +32,10 @@ def flat_polar(n_stations, slope=2 * np.pi):
     return StationPolars.blend([table], np.full(n_stations, 20.0))
 
 
-def ideal_rotor(tsr=7.0, R=50.0, B=3, alpha_d=np.radians(5.0), n=40):
+ALPHA_DESIGN = np.radians(5.0)
+
+
+def ideal_rotor(tsr=7.0, R=50.0, B=3, alpha_d=ALPHA_DESIGN, n=40):
     """A rotor designed for a = 1/3 everywhere (k = 1/2), blade-element consistent a'."""
     r = np.linspace(0.1 * R, 0.98 * R, n)
     lam_r = tsr * r / R

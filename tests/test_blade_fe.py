@@ -48,7 +48,9 @@ def test_tip_mass_cantilever_frequency_equation():
     1 + cos b cosh b + r b (cos b sinh b - sin b cosh b) = 0, r = M_tip / (m L)."""
     from scipy.optimize import brentq
     r = 2.0
-    g = lambda b: 1 + np.cos(b) * np.cosh(b) + r * b * (np.cos(b) * np.sinh(b) - np.sin(b) * np.cosh(b))
+    def g(b):
+        return (1 + np.cos(b) * np.cosh(b)
+                + r * b * (np.cos(b) * np.sinh(b) - np.sin(b) * np.cosh(b)))
     b1 = brentq(g, 0.5, 1.8)
     fe = straight(20, point_masses=[(20, r * 1.0, np.zeros(3), np.zeros((3, 3)))])
     f, _ = fe.modes(n=1)

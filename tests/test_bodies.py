@@ -219,9 +219,9 @@ def test_undeformed_states_are_the_station_geometry(iwt, model):
 
 def test_bad_options():
     from turbines import DefinitionError
-    with pytest.raises(DefinitionError, match="model.*'fem'"):
+    with pytest.raises(DefinitionError, match=r"model.*'fem'"):
         BodyOptions(model="fem")
-    with pytest.raises(DefinitionError, match="damping.flap"):
+    with pytest.raises(DefinitionError, match=r"damping\.flap"):
         BodyOptions(damping={"flap": 1.5})
     with pytest.raises(DefinitionError, match="n_modes"):
         BodyOptions(n_modes=0)
@@ -243,7 +243,8 @@ def test_cms_station_frames_stay_orthonormal_under_large_flap(iwt):
     _solve_static(mbs, body, F)
     out = body.states(mbs)
     R = out.rotation
-    np.testing.assert_allclose(np.einsum("nji,njk->nik", R, R), np.repeat(np.eye(3)[None], len(arc), 0),
+    np.testing.assert_allclose(np.einsum("nji,njk->nik", R, R),
+                               np.repeat(np.eye(3)[None], len(arc), 0),
                                atol=1e-12)
     d = out.position - st.point
     slope = np.degrees(np.arctan2(np.gradient(d[:, 1], arc), 1.0))
@@ -254,6 +255,7 @@ def test_cms_station_frames_stay_orthonormal_under_large_flap(iwt):
     outer = arc > 0.5 * L
     ref = np.gradient(st.point, arc, axis=0)
     ref /= np.linalg.norm(ref, axis=1)[:, None]
-    turn_struct = np.degrees(np.arccos(np.clip((R[outer, :, 2] * st.frame[outer, :, 2]).sum(1), -1, 1)))
+    cos_turn = np.clip((R[outer, :, 2] * st.frame[outer, :, 2]).sum(1), -1, 1)
+    turn_struct = np.degrees(np.arccos(cos_turn))
     turn_axis = np.degrees(np.arccos(np.clip((tangent[outer] * ref[outer]).sum(1), -1, 1)))
     np.testing.assert_allclose(turn_struct, turn_axis, atol=0.1 * turn_axis.max())

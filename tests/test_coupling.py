@@ -11,7 +11,8 @@ from loads.hawt import AeroCoupling, steady_wind
 from loads.stability import blade_aeroelastic_modes
 from loads.wind import WindField
 from turbines.structure.bodies import BodyOptions
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.drive import Drive
+from turbines.structure.hawt import TurbineModel, TurbineOptions
 
 POINTS = [(8.0, 8.55, 0.96), (11.0, 10.0, 0.96), (15.0, 10.0, 10.37)]   # operating curve
 
@@ -66,8 +67,8 @@ def test_free_rotor_with_the_steady_torque_holds_its_speed(iwt):
     steady = solve(RotorGeometry.from_turbine(iwt), 11.0, np.pi / 3, np.radians(0.96))
     model = TurbineModel(iwt, TurbineOptions(blade=BodyOptions(model="rigid"), tower=None,
                                              gravity=False, pitch_deg=0.96,
-                                             rotor=RotorMode("free", 10.0,
-                                                             generator_torque=steady.torque)))
+                                             rotor=Drive("free", 10.0,
+                                                             torque_nm=steady.torque)))
     rotor = RotorGeometry.from_turbine(iwt, arcs=model.load_stations.arc)
     coupling = AeroCoupling(model, UnsteadyBEM(rotor, "quasi-steady"),
                             WindField(11.0, 0.0, iwt.layout.hub_height_m))
@@ -146,7 +147,7 @@ def test_stiff_flexible_blade_reproduces_rigid(iwt):
     power = {}
     for model in ("rigid", "cms"):
         m = TurbineModel(stiff, TurbineOptions(blade=BodyOptions(model=model), tower=None,
-                                               gravity=False, rotor=RotorMode("imposed", 10.0)))
+                                               gravity=False, rotor=Drive("imposed", 10.0)))
         cpl = AeroCoupling(m, UnsteadyBEM(RotorGeometry.from_turbine(stiff,
                                                                      arcs=m.load_stations.arc),
                                           "quasi-steady"), WindField(11.0, 0.0, 120.0))
@@ -170,7 +171,7 @@ def test_parked_rotor_in_storm_wind_matches_steady_bem(iwt, pitch_deg):
     the parked rotor stands at one)."""
     model = TurbineModel(iwt, TurbineOptions(blade=BodyOptions(model="rigid"), tower=None,
                                              gravity=False, pitch_deg=pitch_deg,
-                                             rotor=RotorMode("parked")))
+                                             rotor=Drive("parked")))
     rotor = RotorGeometry.from_turbine(iwt, arcs=model.load_stations.arc)
     coupling = AeroCoupling(model, UnsteadyBEM(rotor, "quasi-steady"),
                             WindField(30.0, 0.0, iwt.layout.hub_height_m))
@@ -227,7 +228,7 @@ def test_states_ahead_predict_the_integrated_motion(iwt, model):
     tower, 10 rpm) far better than the present ones do: the error is a small fraction of the
     change (rotation: the high-frequency modes of the cms basis limit it to ~7 %)."""
     m = TurbineModel(iwt, TurbineOptions(blade=BodyOptions(model=model),
-                                         rotor=RotorMode("imposed", 10.0)))
+                                         rotor=Drive("imposed", 10.0)))
     m.run(2.0, h=0.01)
     lead = 0.02
     now, ahead = m.blade_state_arrays(), m.blade_state_arrays(lead)

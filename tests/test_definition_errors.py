@@ -12,7 +12,7 @@ def edit_csv(path, fn):
     comments = [l for l in lines if l.startswith("#")]
     df = pd.read_csv(path, comment="#")
     df = fn(df)
-    path.write_text("\n".join(comments + [df.to_csv(index=False)]))
+    path.write_text("\n".join([*comments, df.to_csv(index=False)]))
 
 
 def edit_yaml(path, fn):

@@ -20,7 +20,7 @@ def test_oye_filter_follows_the_analytic_step_response(iwt):
     radius = np.broadcast_to(np.linspace(5.0, rotor.tip_radius - 1.0, n), shape).copy()
     Vx = np.full(shape, 1e6)          # a = W / Vx ~ 0: tau1 takes its small-induction value
     V0 = 10.0
-    W0, dW = np.zeros(shape + (2,)), np.zeros(shape + (2,))
+    W0, dW = np.zeros((*shape, 2)), np.zeros((*shape, 2))
     dW[..., 0], dW[..., 1] = 2.0, -0.3
     target = {"W": W0}
     bem._target = lambda *args: target["W"]

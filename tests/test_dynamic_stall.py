@@ -57,7 +57,8 @@ def test_dynamic_stall_keeps_the_steady_mean():
                 inflow="quasi-steady", duration=8.0, output_dt=0.05)
     a = simulate(steady_wind(**base))
     b = simulate(steady_wind(**base, dynamic_stall=True))
-    last = lambda df: df.loc[df["time"] >= 2.0, "aeroPower"].mean()
+    def last(df):
+        return df.loc[df["time"] >= 2.0, "aeroPower"].mean()
     assert last(b) == pytest.approx(last(a), rel=0.005)
 
 
@@ -86,6 +87,7 @@ def test_stalled_share_and_the_coarse_step_warning():
                                               duration=3.0, h=h, output_dt=0.1))
     normal, stalled, fine = run(11.0, 0.02), run(20.0, 0.02), run(20.0, 0.01)
     assert normal["stalledFraction"].max() < 0.05 and normal.attrs["warnings"] == []
-    assert stalled["stalledFraction"].mean() > 0.3 and normal.attrs["units"]["stalledFraction"] == "-"
+    assert stalled["stalledFraction"].mean() > 0.3
+    assert normal.attrs["units"]["stalledFraction"] == "-"
     assert len(stalled.attrs["warnings"]) == 1 and "h <= 0.01" in stalled.attrs["warnings"][0]
     assert fine.attrs["warnings"] == []

@@ -106,7 +106,7 @@ def test_advance_frame_is_third_order_accurate_for_a_precessing_frame():
     w, alpha = Om * ez + b * ex, Om * b * np.array([0.0, 1.0, 0.0])
     err2, err1 = [], []
     for lead in (0.2, 0.1, 0.05):
-        _, R, _, w1 = fr.advance_frame(np.zeros(3), np.eye(3), np.zeros(3), w, np.zeros(3),
+        _, R, _, _w1 = fr.advance_frame(np.zeros(3), np.eye(3), np.zeros(3), w, np.zeros(3),
                                        alpha, lead)
         err2.append(np.abs(R - exact(lead)).max())
         err1.append(np.abs(fr.rotation_from_vector(w * lead) - exact(lead)).max())
@@ -143,7 +143,8 @@ def test_interpolated_rotation_turns_about_the_relative_axis():
     R0 = fr.rotation_from_vector(rng.normal(size=3))
     axis = np.array([0.6, 0.0, 0.8])                      # body axes of R0
     R1 = R0 @ fr.rotation_from_vector(1.2 * axis)
-    got = fr.interpolate_rotation(np.stack([R0] * 3), np.stack([R1] * 3), np.array([0.0, 0.25, 1.0]))
+    got = fr.interpolate_rotation(np.stack([R0] * 3), np.stack([R1] * 3),
+                                  np.array([0.0, 0.25, 1.0]))
     np.testing.assert_allclose(got[0], R0, atol=1e-12)
     np.testing.assert_allclose(got[2], R1, atol=1e-12)
     np.testing.assert_allclose(got[1], R0 @ fr.rotation_from_vector(0.3 * axis), atol=1e-12)

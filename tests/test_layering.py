@@ -11,7 +11,7 @@ ALLOWED = {
     "turbines.definition": {"turbines.definition", "turbines.errors", "turbines.typed",
                             "turbines.registry"},
     "turbines.structure": {"turbines.definition", "turbines.structure", "turbines.errors",
-                           "turbines.typed", "turbines.registry", "exudyn"},
+                           "turbines.typed", "turbines.registry", "turbines.channels", "exudyn"},
     "turbines": {"turbines", "exudyn"},
     "aero": {"aero", "turbines.definition", "turbines.errors", "turbines.typed",
              "turbines.registry"},
@@ -81,7 +81,7 @@ def test_the_import_graph_has_no_cycle():
             if m == n or (n.startswith(m + ".") and m in graph):   # parent package: not a cycle
                 continue
             if state.get(m) == 1:
-                cycles.append(stack[stack.index(m):] + [m])
+                cycles.append([*stack[stack.index(m):], m])
             elif m in graph and not state.get(m):
                 visit(m)
         stack.pop()
@@ -96,7 +96,7 @@ def test_imports_are_at_module_level():
     """Function-level imports hide cycles; the only ones allowed load optional extras."""
     optional = {"distributed", "dask"}
     bad = []
-    for name, path in _modules():
+    for _name, path in _modules():
         tree = ast.parse(path.read_text())
         for fn in ast.walk(tree):
             if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):

@@ -4,14 +4,15 @@ import pytest
 
 from loads.results import read_frame, write_frame
 from turbines.structure.bodies import BodyOptions
-from turbines.structure.hawt import RotorMode, TurbineModel, TurbineOptions
+from turbines.structure.drive import Drive
+from turbines.structure.hawt import TurbineModel, TurbineOptions
 
 
 def test_diverging_run_keeps_what_it_computed(iwt):
     """Absurd blade loads from t = 0.5 s make the solver fail: the run returns the channels up
     to that point and says where and why it stopped."""
     model = TurbineModel(iwt, TurbineOptions(blade=BodyOptions(model="cms"), tower=None,
-                                             gravity=False, rotor=RotorMode("imposed", 10.0)))
+                                             gravity=False, rotor=Drive("imposed", 10.0)))
     n = len(model.load_stations.arc)
 
     def blow_up(m, t):

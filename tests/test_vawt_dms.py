@@ -176,7 +176,7 @@ def test_live_loads_reproduce_dms(snl17):
     for k, psi in enumerate(ref.psi):
         pos, rot, e_p = marker_frames(snl17, psi)
         vel = OMEGA_SNL * snl17.radius[:, None] * e_p
-        f, m = live.loads(V, OMEGA_SNL, pos, rot, vel, length, snl17.chord)
+        f, _m = live.loads(V, OMEGA_SNL, pos, rot, vel, length, snl17.chord)
         np.testing.assert_allclose(f @ e_p / length, ref.Ft[:, k], rtol=1e-6, atol=1e-9)
         torques.append(np.sum(snl17.radius * (f @ e_p)))
     assert snl17.blades * np.mean(torques) == pytest.approx(ref.torque, rel=1e-6)

@@ -13,6 +13,7 @@ from aero.vawt import dms, rotors_from_definition
 from turbines import load_turbine
 from turbines.errors import DefinitionError
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.drive import Drive
 
 W, OMEGA = 12.5, 0.83
 
@@ -92,7 +93,7 @@ def test_periodic_azimuth_and_linear_wind_interpolation():
     t = _synthetic(36)["g"]            # 10 deg grid
     # between 350 deg and 360 = 0 deg (wrap), at the tabulated wind 12 m/s, by hand
     psi = np.radians(356.0)
-    fn, ft, m = t.evaluate(psi, wind=12.0)
+    fn, ft, _m = t.evaluate(psi, wind=12.0)
     w = 6.0 / 10.0
     f350, f0 = np.cos(np.radians(350.0)), 1.0
     assert fn[1] == pytest.approx(2 * 12.0 * ((1 - w) * f350 + w * f0), rel=1e-12)
@@ -117,7 +118,7 @@ def test_generated_tables_integrate_to_the_streamtube_torque(xrotor, tables, dms
     total = 0.0
     for g in xrotor.groups:
         t = tables[g.name]
-        fn, ft, m = (a[:, :, 1] for a in (t.fn, t.ft, t.m))           # 12.5 m/s column
+        _fn, ft, m = (a[:, :, 1] for a in (t.fn, t.ft, t.m))           # 12.5 m/s column
         r = g.root[0] + t.arc * np.sin(g.inclination_rad)
         L = g.length_m / len(t.arc)
         per_az = (r[:, None] * ft + m * np.cos(g.inclination_rad)).sum(0) * L
@@ -135,8 +136,8 @@ def test_tabulated_loads_directions_and_frames(xrotor, tables):
     sum of r x F about the axis."""
     from loads.vawt import TabulatedLoads
     from turbines.structure.vawt import VawtModel, VawtOptions
-    m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), azimuth_deg=30.0,
-                                      gravity=False))
+    m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"),
+                                      drive=Drive(azimuth_deg=30.0), gravity=False))
     c = TabulatedLoads(m, tables, W, frame="deformed")
     c(m, 0.0)
     f_def = [f.copy() for f in c.blade_forces]
@@ -145,7 +146,7 @@ def test_tabulated_loads_directions_and_frames(xrotor, tables):
     for a, b in zip(f_def, cu.blade_forces):
         np.testing.assert_allclose(a, b, atol=1e-6 * np.abs(a).max())
     psi0 = np.radians(30.0)
-    for info, F, st in zip(m.info, f_def, m.blade_states()):
+    for info, F, _st in zip(m.info, f_def, m.blade_states()):
         g = xrotor.group(info.group)
         psi = psi0 + info.azimuth_offset
         e_psi = np.array([-np.sin(psi), np.cos(psi), 0.0])
@@ -284,7 +285,8 @@ def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load():
     for variant in ("stiff", None):
         defn = load_turbine("xrotor", variant)
         for model in ("cms", "beam"):
-            m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model), ramp_s=20.0))
+            m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model),
+                                            drive=Drive(ramp_s=20.0)))
             m.scale_blade_damping(10.0)
             df = m.run(30.0, h=0.02, output_dt=0.1)
             last = df[df["time"] > 22.0]

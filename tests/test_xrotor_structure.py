@@ -13,6 +13,7 @@ from turbines.definition import frames
 from turbines.definition.thin_walled import D26_MATERIALS, Wall, section_properties
 from turbines.errors import DefinitionError
 from turbines.structure.bodies import BodyOptions
+from turbines.structure.drive import Drive
 
 ROOT = Path(__file__).resolve().parents[1]
 #: D2.6 Table 2 (root frame at 25 % chord) and Table 1
@@ -50,7 +51,8 @@ def test_thin_walled_two_cell_box():
     E t b (h/2)^2 * 2 plus the webs' E t h^3 / 12."""
     b, h, t = 2.0, 0.6, 0.02
     m = D26_MATERIALS["uni_cf"]
-    w = [Wall((0, -h / 2), (b / 2, -h / 2), t, m, (0,)), Wall((b / 2, -h / 2), (b, -h / 2), t, m, (1,)),
+    w = [Wall((0, -h / 2), (b / 2, -h / 2), t, m, (0,)),
+         Wall((b / 2, -h / 2), (b, -h / 2), t, m, (1,)),
          Wall((b, -h / 2), (b, h / 2), t, m, (1,)), Wall((b, h / 2), (b / 2, h / 2), t, m, (1,)),
          Wall((b / 2, h / 2), (0, h / 2), t, m, (0,)), Wall((0, h / 2), (0, -h / 2), t, m, (0,)),
          Wall((b / 2, -h / 2), (b / 2, h / 2), t, m, (0, 1))]
@@ -204,16 +206,16 @@ def test_structure_errors_name_the_field(tmp_path):
         load_turbine(dst)
     bad["structure"]["blades"]["lower"] = {"structure": "missing.csv", "load_points": 67}
     (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
-    with pytest.raises(DefinitionError, match="missing.csv"):
+    with pytest.raises(DefinitionError, match=r"missing\.csv"):
         load_turbine(dst)
     bad["structure"]["blades"] = {"upper": raw["structure"]["blades"]["upper"]}
     (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
-    with pytest.raises(DefinitionError, match="structure.blades.lower"):
+    with pytest.raises(DefinitionError, match=r"structure\.blades\.lower"):
         load_turbine(dst)
     bad["structure"] = {**raw["structure"], "central_body": {**raw["structure"]["central_body"],
                                                              "mass_kg": -5.0}}
     (dst / "turbine.yaml").write_text(yaml.safe_dump(bad))
-    with pytest.raises(DefinitionError, match="central_body.mass_kg"):
+    with pytest.raises(DefinitionError, match=r"central_body\.mass_kg"):
         load_turbine(dst)
 
 
@@ -226,7 +228,7 @@ def test_imposed_ramp_and_free_rotor_follow_the_polar_inertia(xrotor):
     from turbines.structure.vawt import VawtModel, VawtOptions, rotor_mass_properties
     J = rotor_mass_properties(xrotor).loc["rotor", "Izz_kgm2"]
     m = VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="rigid"), gravity=False,
-                                      ramp_s=4.0))
+                                      drive=Drive(omega_rad_s=0.83, ramp_s=4.0)))
     df = m.run(6.0, h=0.01, output_dt=0.01)
     t, w, q = df["time"].to_numpy(), df["rotorSpeed"].to_numpy(), df["driveTorque"].to_numpy()
     mid = (t > 0.5) & (t < 3.5)

@@ -2,7 +2,8 @@
 
 Run from the repository root:  ``python tools/derive_iwt_7p5_164.py [SHARED_DATA_DIR]``.
 Writes ``turbines/data/iwt-7.5-164/``. The output is committed; the package never reads
-``../shared`` at run time. See ``turbines/data/iwt-7.5-164/PROVENANCE.md`` for what comes from where.
+``../shared`` at run time. See ``turbines/data/iwt-7.5-164/PROVENANCE.md`` for what comes from
+where.
 """
 from __future__ import annotations
 
@@ -53,7 +54,8 @@ def original_blade() -> tuple[pd.DataFrame, pd.DataFrame]:
         k_ref = becas_matrix(text, "Stiffness matrix w.r.t. to the cross section reference point")
         m_ref = becas_matrix(text, "Mass matrix w.r.t. to the cross section reference point")
         k_sc = becas_matrix(text, "Stiffness matrix with respect to shear center:")
-        k_ecp = becas_matrix(text, "Stiffness matrix at the elastic center rotated along principle axis:")
+        k_ecp = becas_matrix(
+            text, "Stiffness matrix at the elastic center rotated along principle axis:")
         m_cg = becas_matrix(text, "Mass matrix with respect to mass center")
         alpha = float(re.findall(r"alpha_p=\s*([-+0-9.eE]+)o", text)[1])  # w.r.t. elastic centre
         mass = becas_scalar(text, "Mass")
@@ -199,7 +201,7 @@ operation:
   cut_out_wind_m_s: 25.0
   efficiency: 0.95             # Table 3-1 total efficiency
   air_density_kg_m3: 1.225
-  gravity_m_s2: 9.81           # the Bladed stability project sets 0; the report's turbine has gravity
+  gravity_m_s2: 9.81           # the Bladed stability project sets 0; the report has gravity
 blade:
   structure: blade/structure.csv
   geometry: blade/geometry.csv

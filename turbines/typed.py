@@ -66,6 +66,8 @@ def _is_optional(tp) -> tuple[bool, Any]:
 def _coerce(value, tp, meta, path):
     """``value`` checked and converted to the annotation ``tp``; raises DefinitionError."""
     optional, tp = _is_optional(tp)
+    if tp is Any:
+        return value
     if value is None:
         if optional:
             return None

@@ -1,7 +1,8 @@
 """Blade geometry in the blade-root frame: centreline, section frames, structural stations.
 
 Pure numpy; shared by the structural models and the aerodynamics (which may import it).
-All positions are in the blade-root frame B (see :mod:`turbines.definition.frames`) at pitch 0, in metres.
+All positions are in the blade-root frame B (see :mod:`turbines.definition.frames`) at pitch 0, in
+metres.
 """
 from __future__ import annotations
 

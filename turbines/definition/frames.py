@@ -155,7 +155,7 @@ def rotation_from_vector(theta) -> np.ndarray:
         raise ValueError(f"rotation vectors need 3 components on the last axis (got shape "
                          f"{theta.shape})")
     R = _Rotation.from_rotvec(theta.reshape(-1, 3)).as_matrix()
-    return R.reshape(theta.shape[:-1] + (3, 3))
+    return R.reshape((*theta.shape[:-1], 3, 3))
 
 
 def vector_from_rotation(R) -> np.ndarray:
@@ -163,7 +163,7 @@ def vector_from_rotation(R) -> np.ndarray:
     :func:`rotation_from_vector` (angles up to pi)."""
     R = np.asarray(R, dtype=float)
     v = _Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec()
-    return v.reshape(R.shape[:-2] + (3,))
+    return v.reshape((*R.shape[:-2], 3))
 
 
 def interpolate_rotation(R0, R1, xi) -> np.ndarray:

@@ -38,10 +38,12 @@ BLADE_STRUCTURE = TableSpec(
         Column("x_m_m", "m", "mass centre offset from half chord along x_c2"),
         Column("y_m_m", "m", "mass centre offset from half chord along y_c2"),
         Column("ri_x_m", "m",
-               "radius of gyration for rotation about the principal x_ec axis at the elastic centre",
+               "radius of gyration for rotation about the principal x_ec axis at the elastic "
+               "centre",
                check="nonneg"),
         Column("ri_y_m", "m",
-               "radius of gyration for rotation about the principal y_ec axis at the elastic centre",
+               "radius of gyration for rotation about the principal y_ec axis at the elastic "
+               "centre",
                check="nonneg"),
     ),
 )
@@ -50,13 +52,15 @@ _UPPER = [(i, j) for i in range(1, 7) for j in range(i, 7)]
 BLADE_MATRICES = TableSpec(
     name="blade 6x6 matrices",
     station="r_m",
-    columns=(Column("r_m", "m", "arc length along the centreline", check="nonneg"),)
-    + tuple(Column(f"k{i}{j}", "N, N m, N m^2",
-                   f"stiffness K_{i}{j} at half chord, c2 axes (BECAS order: shear x, shear y, axial,"
-                   f" bending x, bending y, torsion)",
-                   check="positive" if i == j else "any") for i, j in _UPPER)
-    + tuple(Column(f"m{i}{j}", "kg/m, kg, kg m", f"mass matrix M_{i}{j} at half chord, c2 axes",
-                   check="nonneg" if i == j else "any") for i, j in _UPPER),
+    columns=(
+        Column("r_m", "m", "arc length along the centreline", check="nonneg"),
+        *(Column(f"k{i}{j}", "N, N m, N m^2",
+                 f"stiffness K_{i}{j} at half chord, c2 axes (BECAS order: shear x, shear y, "
+                 "axial, bending x, bending y, torsion)",
+                 check="positive" if i == j else "any") for i, j in _UPPER),
+        *(Column(f"m{i}{j}", "kg/m, kg, kg m", f"mass matrix M_{i}{j} at half chord, c2 axes",
+                 check="nonneg" if i == j else "any") for i, j in _UPPER),
+    ),
 )
 
 BLADE_GEOMETRY = TableSpec(

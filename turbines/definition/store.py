@@ -137,7 +137,8 @@ def _build(data: dict, folder: Path, source: str, variants: tuple[str, ...]) -> 
         operation = scalars_from_dict(Operation, data["operation"], "operation", source)
     except DefinitionError as exc:
         if exc.source is None:   # cross-field checks in __post_init__ know no file
-            raise DefinitionError(str(exc).split(": ", 1)[-1], source, exc.field, exc.value) from None
+            raise DefinitionError(str(exc).split(": ", 1)[-1], source, exc.field,
+                                  exc.value) from None
         raise
     blade = _load_blade(data["blade"], folder, source)
     tower = _load_tower(data["tower"], folder, source)

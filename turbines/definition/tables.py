@@ -79,7 +79,8 @@ def validate_frame(df: pd.DataFrame, spec: TableSpec, source: str) -> pd.DataFra
                                       f"({col.unit}: {col.description})", source, col.name)
             if col.default is None:
                 continue
-            out[col.name] = np.full(nrows, col.default, dtype=object if col.kind == "str" else float)
+            out[col.name] = np.full(nrows, col.default,
+                                    dtype=object if col.kind == "str" else float)
             continue
         values = df[col.name]
         if col.kind == "str":

@@ -75,7 +75,8 @@ class SectionProperties:
     ri_normal: float
 
 
-def section_properties(walls: list[Wall], cell_areas: np.ndarray | None = None) -> SectionProperties:
+def section_properties(walls: list[Wall],
+                       cell_areas: np.ndarray | None = None) -> SectionProperties:
     """Properties of a thin-walled section (see module docstring). ``cell_areas`` [m^2] are the
     enclosed areas of the cells the walls refer to."""
     p0 = np.array([w.p0 for w in walls], float)

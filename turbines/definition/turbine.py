@@ -1,9 +1,11 @@
 """Typed turbine definitions.
 
 A :class:`TurbineDefinition` holds everything the structural and aerodynamic models need, in SI
-units and in the frames of the IWT-7.5-164 report (see :mod:`turbines.definition.frames`). Scalars come from
+units and in the frames of the IWT-7.5-164 report (see :mod:`turbines.definition.frames`). Scalars
+come from
 ``turbine.yaml``; distributions are :class:`pandas.DataFrame` tables validated against
-:mod:`turbines.definition.schema`. Construction from a mapping (``from_dict``) rejects unknown keys and names
+:mod:`turbines.definition.schema`. Construction from a mapping (``from_dict``) rejects unknown keys
+and names
 the offending field, file and value.
 """
 from __future__ import annotations
@@ -102,7 +104,8 @@ class Layout:
 
     ``overhang_m`` is the horizontal distance from the tower axis upwind to the hub centre;
     ``shaft_height_m`` the height of the hub centre above the tower top plane. The main shaft is
-    tilted by ``shaft_tilt_deg`` (rotor end up); blades are coned upwind by ``cone_deg``; rotation is
+    tilted by ``shaft_tilt_deg`` (rotor end up); blades are coned upwind by ``cone_deg``; rotation
+    is
     clockwise seen from upwind.
     """
 
@@ -149,7 +152,8 @@ class Operation:
 class RigidBody:
     """A rigid component: mass, centre of gravity and inertia tensor at the CG.
 
-    ``cg_m`` and the inertia axes are given in the named ``frame`` (see :mod:`turbines.definition.frames`):
+    ``cg_m`` and the inertia axes are given in the named ``frame`` (see
+    :mod:`turbines.definition.frames`):
     ``tower_top`` (x downwind, z up, origin on the tower axis at the tower top plane) or ``shaft``
     (x along the tilted shaft axis, pointing downwind, origin at the hub centre).
     """
@@ -355,6 +359,7 @@ class TurbineDefinition:
             "n_blade_geometry_stations": len(self.blade.geometry),
             "n_polars": len(self.blade.polars),
             "n_tower_stations": len(self.tower.sections),
-            "n_blade_matrix_stations": 0 if self.blade.matrices is None else len(self.blade.matrices),
+            "n_blade_matrix_stations": (0 if self.blade.matrices is None
+                                        else len(self.blade.matrices)),
             "variants": list(self.variants),
         }

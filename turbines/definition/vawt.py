@@ -53,7 +53,8 @@ class BladeGroup:
     """Identical blades: ``count``, ``curve`` (k,2) of (r, z) [m] from root to tip, ``chord_m``
     (k,) along the curve [m], ``pitch_deg``, ``polars`` (tables at several Reynolds numbers),
     ``shape`` (the YAML mapping), ``name``; with a structure: ``blade`` (a :class:`Blade` whose
-    root frame is the group's blade-root frame, see :mod:`turbines.definition.frames`), ``point_masses``
+    root frame is the group's blade-root frame, see :mod:`turbines.definition.frames`),
+    ``point_masses``
     and the number of aerodynamic ``load_points``."""
 
     count: int
@@ -281,7 +282,8 @@ def _structure(spec: Any, groups: list, folder: Path, source: str):
             _check_keys(pm, {"arc_m", "mass_kg", "description"}, {"arc_m", "mass_kg"}, wp, source)
             a = _number(pm["arc_m"], f"{wp}.arc_m", source, "nonneg")
             if a > L + 1e-9:
-                raise DefinitionError(f"beyond the blade length {L:.6g} m", source, f"{wp}.arc_m", a)
+                raise DefinitionError(f"beyond the blade length {L:.6g} m", source,
+                                      f"{wp}.arc_m", a)
             pms.append(PointMass(a, _number(pm["mass_kg"], f"{wp}.mass_kg", source, "positive")))
         out.append(dataclasses.replace(
             g, blade=Blade(structure=table, geometry=geometry, polars=g.polars),

@@ -63,7 +63,8 @@ class SectionTable:
         """Properties at arc ``s`` [m] (linear between stations)."""
         if not hasattr(self, "_stack"):
             cols = [getattr(self, k) for k in _SCALARS] + [self.mass_offset[:, i] for i in range(3)]
-            sc = self.shear_offset if self.shear_offset is not None else np.zeros((len(self.arc), 3))
+            sc = (self.shear_offset if self.shear_offset is not None
+                  else np.zeros((len(self.arc), 3)))
             cols += [sc[:, i] for i in range(3)]
             object.__setattr__(self, "_stack", np.column_stack(cols))
         j = int(np.clip(np.searchsorted(self.arc, s, side="right") - 1, 0, len(self.arc) - 2))

@@ -79,7 +79,7 @@ def complex_modes(mbs, fixed: list[int], n: int):
     (null-space projection): (omega_n [rad/s], zeta, displacement eigenvectors (n_coords, n))."""
     M, K, D, Cq = system_matrices(mbs)
     size = M.shape[0]
-    rows = [Cq] + [np.eye(size)[fixed]] if fixed else [Cq]
+    rows = [Cq, np.eye(size)[fixed]] if fixed else [Cq]
     C = np.vstack(rows)
     C = C[np.abs(C).sum(1) > 0]
     if len(C):
@@ -117,7 +117,8 @@ def family(mbs, body, M, v, parts) -> str:
         e = np.real(np.conj(u) * Mu).reshape(-1, 6)
         tang = body.fe.frame[:, :, 2]
         rot = u.reshape(-1, 6)[:, 3:]
-        tors = np.real(np.sum(np.conj((rot * tang).sum(1)) * (Mu.reshape(-1, 6)[:, 3:] * tang).sum(1)))
+        tors = np.real(np.sum(np.conj((rot * tang).sum(1))
+                              * (Mu.reshape(-1, 6)[:, 3:] * tang).sum(1)))
         energy = [e[:, 0].sum(), e[:, 1].sum(), e[:, 2].sum(), tors]
     else:
         R = current_body_rotation(mbs, body)
@@ -136,7 +137,7 @@ def current_body_rotation(mbs, body):
     """Orientation (global <- body frame) of a node-based body in the linearisation state."""
     now = np.asarray(mbs.GetNodeOutput(body.nodes[0], exu.OutputVariableType.RotationMatrix,
                                        configuration=exu.ConfigurationType.Initial)).reshape(3, 3)
-    return now @ body.root_rotation_ref.T @ getattr(body, "body_rotation_ref", np.eye(3))
+    return now @ body.root_rotation_ref.T @ body.body_rotation_ref
 
 
 def root_nodes(body):

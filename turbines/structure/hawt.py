@@ -3,27 +3,31 @@
 Flexible tower clamped at the ground; rigid nacelle (with the generator stator) on the tower top;
 rigid rotor (hub and direct-drive generator rotor) on the shaft bearing, tilted; three blades on
 pitch bearings at the hub radius, coned, prebent. Blade and tower models are chosen by name
-(:mod:`turbines.structure.bodies`). The rotor degree of freedom is imposed (constant speed, smooth ramp or
+(:mod:`turbines.structure.bodies`). The rotor degree of freedom is imposed (constant speed, smooth
+ramp or
 start at speed), free (against a generator torque law) or parked.
 
 Frames. The model is *built* in a simulation frame whose x axis is the tilted shaft axis
-(:func:`turbines.definition.frames.simulation_frame`), so that the rotor angle is one Tait-Bryan coordinate
+(:func:`turbines.definition.frames.simulation_frame`), so that the rotor angle is one Tait-Bryan
+coordinate
 and the imposed speed a velocity-level coordinate constraint (no Python in the loop). Every
 input and output passes through that one rotation here: :class:`TurbineModel` takes and returns
 arrays in the report's global frame.
 """
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
+from ..channels import Channel, ChannelSet
 from ..definition import TurbineDefinition, frames
 from ..definition.frames import cross_rows
 from ..errors import DefinitionError
+from ..typed import Config, option
 from .bodies import (
     BodyOptions,
     CmsBladeSet,
@@ -34,46 +38,13 @@ from .bodies import (
     add_tower,
     blade_stations,
 )
+from .drive import Drive, DriveElement
 from .mass import MassProperties, inertia6, rna_rigid_body
 from .simulation import SimulationModel
 
-ROTOR_MODES = ("imposed", "free", "parked")
-
 
 @dataclass(frozen=True)
-class RotorMode:
-    """Rotor degree of freedom.
-
-    kind : 'imposed' (speed held by a constraint; its torque is recorded), 'free' (against
-        ``generator_torque``) or 'parked' (locked at the initial azimuth).
-    speed_rpm : imposed target speed, or the initial speed of a free rotor [rpm].
-    ramp_s : imposed only: smooth speed ramp from rest over this time [s]; 0 starts at speed.
-    generator_torque : free only: constant [N m] or a function of rotor speed [rad/s] -> [N m]
-        (e.g. ``lambda w: k * w**2``); it brakes the rotor and reacts on the nacelle.
-    azimuth_deg : initial azimuth of blade 1 (0 = up, positive clockwise seen from upwind).
-    """
-
-    kind: str = "imposed"
-    speed_rpm: float = 10.0
-    ramp_s: float = 0.0
-    generator_torque: float | Callable[[float], float] = 0.0
-    azimuth_deg: float = 0.0
-
-    def __post_init__(self):
-        if self.kind not in ROTOR_MODES:
-            raise DefinitionError(f"unknown option; choose one of {list(ROTOR_MODES)}", None,
-                                  "rotor.kind", self.kind)
-        if self.ramp_s < 0:
-            raise DefinitionError("must be >= 0", None, "rotor.ramp_s", self.ramp_s)
-
-    @property
-    def omega(self) -> float:
-        """Target (imposed) or initial (free) speed [rad/s]; 0 when parked."""
-        return 0.0 if self.kind == "parked" else self.speed_rpm * np.pi / 30.0
-
-
-@dataclass(frozen=True)
-class TurbineOptions:
+class TurbineOptions(Config):
     """How to build the turbine model.
 
     ``tower=None`` makes the tower rigid (nacelle fixed). ``pitch_deg`` is fixed or a function of
@@ -87,20 +58,24 @@ class TurbineOptions:
     damped mode grows slowly (flap root-moment std x1.7 after 60 s; tests/test_coupling.py).
     """
 
-    blade: BodyOptions = BodyOptions(model="cms")
-    tower: BodyOptions | None = BodyOptions(model="cms")
-    rotor: RotorMode = RotorMode()
-    pitch_deg: float | Callable[[float], float] = 0.0
-    gravity: bool = True
-    load_stations: tuple | None = None
-    section_stations: tuple = ()
-    threads: int = 2
-    spectral_radius: float = 0.6
+    blade: BodyOptions = option(BodyOptions(model="cms"), doc="blade body")
+    tower: BodyOptions | None = option(BodyOptions(model="cms"), doc="tower body; None: rigid")
+    rotor: Drive = option(Drive(speed_rpm=10.0), doc="rotor drive")
+    pitch_deg: Any = option(0.0, unit="deg", doc="fixed pitch, or a function of time [s]")
+    gravity: bool = option(True)
+    load_stations: tuple[float, ...] | None = option(None, ge=0.0, unit="m",
+                                                     doc="arcs of the aerodynamic load points")
+    section_stations: tuple[float, ...] = option((), ge=0.0, unit="m",
+                                                 doc="arcs of the sectional-load channels")
+    threads: int = option(2, ge=1, doc="Exudyn threads")
+    spectral_radius: float = option(0.6, ge=0.0, le=1.0, doc="generalized-alpha rho_inf")
 
-    def __post_init__(self):
-        if not 0.0 <= self.spectral_radius <= 1.0:
-            raise ValueError(f"TurbineOptions.spectral_radius must lie in [0, 1] (got "
-                             f"{self.spectral_radius!r})")
+    def _check(self):
+        p = self.pitch_deg
+        if not callable(p) and (isinstance(p, bool) or not isinstance(p, (int, float))
+                                or not np.isfinite(p)):
+            raise DefinitionError("expected a finite number or a function of time", None,
+                                  "pitch_deg", p)
         for name, body in (("blade", self.blade), ("tower", self.tower)):
             if body is not None and body.model == "ancf":
                 # ObjectANCFBeam's slopes carry no inertia in Exudyn 1.13: singular mass matrix
@@ -110,8 +85,31 @@ class TurbineOptions:
                                       "ancf")
 
 
-CHANNEL_UNITS = {"time": "s", "rotorSpeed": "rad/s", "rotorAzimuth": "rad",
-                 "driveTorque": "N m", "generatorTorque": "N m", "generatorPower": "W"}
+#: the model's channels (docs/assembly.md); k is the blade number, a the axis
+CHANNELS = ChannelSet([
+    Channel("time", "s", "simulation time"),
+    Channel("rotorSpeed", "rad/s", "rotor speed about +x_s"),
+    Channel("rotorAzimuth", "rad", "azimuth of blade 1 (0 up, clockwise seen from upwind)"),
+    Channel("driveTorque", "N m", "torque the rotor delivers to the drive (+ = power out)"),
+    Channel("generatorTorque", "N m", "generator torque (the drive torque)"),
+    Channel("generatorPower", "W", "drive torque times rotor speed"),
+    Channel("azimuth_*", "rad", "azimuth of blade k"),
+    Channel("pitch_*", "rad", "pitch angle of blade k"),
+    Channel("tipDeflection_*", "m", "tip displacement of blade k along axis a (blade root)"),
+    Channel("bladeRootForce_*", "N", "blade-root force of blade k (root frame)"),
+    Channel("bladeRootBending_*", "N m", "blade-root bending moment of blade k"),
+    Channel("bladeRootTorsion_*", "N m", "blade-root torsion moment of blade k"),
+    Channel("sectionForce_*", "N", "sectional force at a station of blade k"),
+    Channel("sectionMoment_*", "N m", "sectional moment at a station of blade k"),
+    Channel("towerTop_displacement_*", "m", "tower-top displacement along axis a"),
+    Channel("towerTop_rotation_*", "rad", "tower-top rotation about axis a"),
+    Channel("towerTopAcc_*", "m/s^2", "tower-top acceleration along axis a"),
+    Channel("yawBearing_F*", "N", "yaw-bearing force along axis a"),
+    Channel("yawBearing_M*", "N m", "yaw-bearing moment about axis a"),
+    Channel("towerBottom_force_*", "N", "tower-bottom force along axis a"),
+    Channel("towerBottom_bendingMoment_*", "N m", "tower-bottom moment about axis a"),
+])
+CHANNEL_UNITS = CHANNELS.exact_units()
 
 
 class TurbineModel(SimulationModel):
@@ -129,9 +127,10 @@ class TurbineModel(SimulationModel):
         self.SC = exu.SystemContainer()
         mbs = self.mbs = self.SC.AddSystem()
         self._rigid_parts = []      # (node, mass, CG in node frame, inertia at CG, node axes)
+        self._top_reference = None  # tower-top position and frame as built (set before a run)
         rotor = options.rotor
-        omega0 = rotor.omega if (rotor.kind == "free" or
-                                 (rotor.kind == "imposed" and rotor.ramp_s == 0)) else 0.0
+        self._rated_rpm = defn.operation.rated_rotor_speed_rpm
+        omega0 = rotor.initial_speed(self._rated_rpm)
         self._omega0 = omega0
         # ---------------------------------------------------------- geometry (simulation frame)
         H = lay.tower_height_m
@@ -153,7 +152,7 @@ class TurbineModel(SimulationModel):
             self.tower = add_tower(mbs, defn.tower, options.tower, gravity=self.gravity,
                                    base_rotation=self.R.T, top_mass=rna_rigid_body(defn),
                                    top_only=True)
-            self.base_joint = self.tower.body._clamp_joint
+            self.base_joint = self.tower.clamp_joint
             self.yaw_joint = self.tower.attach_top(mbs, nac_marker)
         else:
             self.tower = None
@@ -166,7 +165,7 @@ class TurbineModel(SimulationModel):
         rparts = [(b.mass_kg, b.cg_m, b.inertia_kgm2) for k, b in defn.rigid_bodies.items()
                   if b.frame == "shaft" and k != "generator_stator"]
         self.rotor_node = mbs.AddNode(eii.NodeRigidBodyRxyz(
-            referenceCoordinates=list(hub) + [0.0, 0.0, 0.0],
+            referenceCoordinates=[*list(hub), 0.0, 0.0, 0.0],
             initialVelocities=[0.0, 0.0, 0.0, omega0, 0.0, 0.0]))
         hub_mass = _combine(rparts)
         m, c, J = hub_mass
@@ -179,18 +178,10 @@ class TurbineModel(SimulationModel):
                                                     localPosition=list(hub - top)))
         self.shaft_joint = mbs.AddObject(eii.GenericJoint(markerNumbers=[bearing, rotor_marker],
                                                           constrainedAxes=[1, 1, 1, 0, 1, 1]))
-        self._drive = None
-        if rotor.kind in ("imposed", "parked"):
-            gn = mbs.AddNode(eii.NodePointGround())
-            gc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
-            rc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=3))
-            self._drive = mbs.AddObject(eii.CoordinateConstraint(
-                markerNumbers=[gc, rc], velocityLevel=rotor.kind == "imposed",
-                offset=omega0 if rotor.kind == "imposed" else 0.0))
-        else:
-            self._gen_loads = (
-                mbs.AddLoad(eii.LoadTorqueVector(markerNumber=rotor_marker, loadVector=[0, 0, 0])),
-                mbs.AddLoad(eii.LoadTorqueVector(markerNumber=nac_marker, loadVector=[0, 0, 0])))
+        nacelle_node = self.nacelle_node
+        self.drive = DriveElement(mbs, rotor, self._rated_rpm, self.rotor_node, 3, rotor_marker,
+                                  nac_marker, lambda: self._out(nacelle_node, "RotationMatrix")
+                                  .reshape(3, 3)[:, 0])
         # ---------------------------------------------------------- blades on pitch bearings
         blade = defn.blade
         arcs = options.load_stations
@@ -204,7 +195,7 @@ class TurbineModel(SimulationModel):
         self._n_load = len(self.load_stations.arc)
         bopt = options.blade
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
-            bopt = bopt.replace(reference_speed_rad_s=rotor.omega)
+            bopt = bopt.replace(reference_speed_rad_s=rotor.omega(self._rated_rpm))
         pitch0 = np.radians(self._pitch(0.0))
         self.blades, self.pitch_joints, self._root0 = [], [], []
         for k in range(self.n_blades):
@@ -223,7 +214,6 @@ class TurbineModel(SimulationModel):
             self.blades.append(body)
             self.pitch_joints.append(joint)
             self._root0.append((psi, R0))
-        self._generator_q = 0.0
         self._batch = CmsBladeSet(self.blades) if all(isinstance(b, CmsBody)
                                                       for b in self.blades) else None
         self.threads = options.threads
@@ -240,8 +230,8 @@ class TurbineModel(SimulationModel):
         frame rotated by ``R_to_sim`` (sim <- parts frame) relative to the origin."""
         props = _combine(parts).transformed(R_to_sim)
         m, c, J = props
-        node = self.mbs.AddNode(eii.NodeRigidBodyEP(referenceCoordinates=list(origin) +
-                                                    [1.0, 0.0, 0.0, 0.0]))
+        node = self.mbs.AddNode(eii.NodeRigidBodyEP(
+            referenceCoordinates=[*list(origin), 1.0, 0.0, 0.0, 0.0]))
         body = self.mbs.AddObject(eii.ObjectRigidBody(
             nodeNumber=node, mass=m, centerOfMass=list(c), inertia=inertia6(props.inertia_about())))
         self._rigid_parts.append((node, m, c, J))
@@ -255,13 +245,6 @@ class TurbineModel(SimulationModel):
         """Pitch bearing rotation about z_b relative to the built (t = 0) pitch: R_z(-d pitch)."""
         d = np.radians(self._pitch(t) - self._pitch(0.0))
         return [0.0, 0.0, 0.0, 0.0, 0.0, -d]
-
-    def _speed_target(self, t: float) -> float:
-        rotor = self.options.rotor
-        if rotor.kind != "imposed" or rotor.ramp_s == 0 or t >= rotor.ramp_s:
-            return rotor.omega
-        x = t / rotor.ramp_s
-        return rotor.omega * (x - np.sin(2 * np.pi * x) / (2 * np.pi))   # smooth start and end
 
     def _out(self, node, kind):
         return np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType, kind)))
@@ -293,7 +276,7 @@ class TurbineModel(SimulationModel):
         """Set forces (n,3) [N] and moments (n,3) [N m] at each blade's load stations, global,
         acting at the stations of :meth:`blade_states` with the same ``lead`` [s]."""
         self._load_lead = float(lead)
-        if self._batch is not None and hasattr(self._batch, "_cache"):
+        if self._batch is not None and self._batch.has_states:
             f = np.asarray(forces, float)
             m = np.zeros_like(f) if moments is None else np.asarray(moments, float)
             self._blade_loads, self._blade_moments = list(f), list(m)
@@ -371,10 +354,7 @@ class TurbineModel(SimulationModel):
     def shaft_torque(self) -> float:
         """Torque [N m] the rotor delivers to the drive about +x_s (power taken out for
         positive speed): the drive constraint's reaction, or the generator torque."""
-        if self._drive is None:
-            return self._generator_q
-        return float(np.asarray(self.mbs.GetObjectOutput(self._drive,
-                                                         exu.OutputVariableType.Force)).ravel()[0])
+        return self.drive.torque()
 
     def channels(self, time: float | None = None) -> dict:
         """All output channels at the current state (see :func:`channel_units`); ``time`` is the
@@ -428,7 +408,7 @@ class TurbineModel(SimulationModel):
             top = self._top_reference
             disp = R @ (st.position[-1] - top)
             rot = _small_rotation(st.rotation[-1] @ self._top_rotation_ref.T)
-            acc = R @ (tb.accelerations(mbs, -1, kin=tkin)[-1] if hasattr(tb, "_u") else
+            acc = R @ (tb.accelerations(mbs, -1, kin=tkin)[-1] if tb.model == "cms" else
                        tb.accelerations(mbs)[-1])
             for a, v, r_, ac in zip("xyz", disp, R @ rot, acc):
                 ch[f"towerTop_displacement_{a}"] = v
@@ -445,7 +425,7 @@ class TurbineModel(SimulationModel):
         for a, v in zip("xyz", R @ Fy):
             ch[f"yawBearing_F{a}"] = v
         if self.tower is not None:
-            arc, mass, pos, acc = self.tower.body.mass_points(mbs, kin=tkin)
+            _arc, mass, pos, acc = self.tower.body.mass_points(mbs, kin=tkin)
             f_in = mass[:, None] * (self.gravity - acc)
             base = self.tower.body.root_position_ref
             Fb = Fy + f_in.sum(0)
@@ -464,7 +444,7 @@ class TurbineModel(SimulationModel):
         if self._batch is not None:
             st, lump_p, lump_a, r, A = self._batch.channel_kinematics(mbs)
             b0 = self.blades[0]
-            return [((b0.fe.arc, b0._lump_mass, lump_p[k], lump_a[k]), st[k], r[k], A[k])
+            return [((b0.fe.arc, b0.lump_mass, lump_p[k], lump_a[k]), st[k], r[k], A[k])
                     for k in range(len(self.blades))]
         out = []
         for body in self.blades:
@@ -528,54 +508,21 @@ class TurbineModel(SimulationModel):
         self._top_reference_setup()
 
     def _before_step(self, t, h):
-        rotor = self.options.rotor
-        if rotor.kind == "imposed" and rotor.ramp_s > 0 and t <= rotor.ramp_s + h:
-            self.mbs.SetObjectParameter(self._drive, "offset", self._speed_target(t))
-        if self._drive is None:
-            self._apply_generator()
+        self.drive.before_step(t, h, self.rotor_speed())
 
     def channel_units(self, columns) -> dict:
         return channel_units(columns)
 
-    def _apply_generator(self):
-        rotor = self.options.rotor
-        w = self.rotor_speed()
-        q = rotor.generator_torque(w) if callable(rotor.generator_torque) else \
-            float(rotor.generator_torque)
-        self._generator_q = q
-        A = self._out(self.nacelle_node, "RotationMatrix").reshape(3, 3)
-        axis = A[:, 0]
-        self.mbs.SetLoadParameter(self._gen_loads[0], "loadVector", list(-q * axis))
-        self.mbs.SetLoadParameter(self._gen_loads[1], "loadVector", list(q * axis))
-
     def _top_reference_setup(self):
-        if self.tower is not None and not hasattr(self, "_top_reference"):
+        if self.tower is not None and self._top_reference is None:
             st = self.tower.body.states(self.mbs)
             self._top_reference = st.position[-1].copy()
             self._top_rotation_ref = st.rotation[-1].copy()
 
 
 def channel_units(columns) -> dict:
-    """Units of the channels, by name."""
-    units = {}
-    for c in columns:
-        if c in CHANNEL_UNITS:
-            units[c] = CHANNEL_UNITS[c]
-        elif c.startswith(("azimuth", "pitch", "towerTop_rotation")):
-            units[c] = "rad"
-        elif c.startswith(("bladeRootForce", "sectionForce", "yawBearing_F",
-                           "towerBottom_force")):
-            units[c] = "N"
-        elif c.startswith(("bladeRootBending", "bladeRootTorsion", "sectionMoment",
-                           "yawBearing_M", "towerBottom_bendingMoment")):
-            units[c] = "N m"
-        elif c.startswith(("tipDeflection", "towerTop_displacement")):
-            units[c] = "m"
-        elif c.startswith("towerTopAcc"):
-            units[c] = "m/s^2"
-        else:
-            units[c] = ""
-    return units
+    """Units of the channels, by name (:data:`CHANNELS`)."""
+    return CHANNELS.units(columns)
 
 
 def _merge_stations(a, b):

@@ -20,6 +20,7 @@ from scipy.optimize import curve_fit
 
 from ..definition import frames
 from .bodies import BodyOptions, CmsBody, add_blade, add_tower, blade_stations
+from .drive import Drive
 from .eigen import (
     BLADE_PARTS,
     TOWER_PARTS,
@@ -32,7 +33,7 @@ from .eigen import (
     solver_settings,
     system_matrices,
 )
-from .hawt import RotorMode, TurbineModel, TurbineOptions
+from .hawt import TurbineModel, TurbineOptions
 from .mass import inertia6, rna_rigid_body
 
 
@@ -196,7 +197,7 @@ def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
     At standstill FW and BW coincide and the pair is labelled ``cyclic``.
     """
     base = options or TurbineOptions()
-    rotor = RotorMode("parked") if rpm == 0 else RotorMode("imposed", rpm)
+    rotor = Drive("parked") if rpm == 0 else Drive("imposed", rpm)
     opts = TurbineOptions(**{**base.__dict__, "rotor": rotor, "gravity": base.gravity})
     model = TurbineModel(defn, opts)
     if rpm:
@@ -223,7 +224,7 @@ def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
         key = tuple(parts)
         count[key] = count.get(key, 0) + 1
         n = (count[key] + 1) // 2 if parts[-1] == "cyclic" else count[key]
-        fixed.append(" ".join(parts[:-1] + [str(n), parts[-1]]) if parts[0] != "tower"
+        fixed.append(" ".join([*parts[:-1], str(n), parts[-1]]) if parts[0] != "tower"
                      else f"{label} {n}")
     return [TurbineMode(n, float(f), float(ff), float(z)) for n, (_, f, ff, z) in zip(fixed, out)]
 
@@ -236,7 +237,7 @@ def _energy(M, v, idx):
 def _turbine_label(model, M, v):
     mbs = model.mbs
     blade_e, blade_amp, fams = [], [], []
-    for k, body in enumerate(model.blades):
+    for _k, body in enumerate(model.blades):
         idx = _body_coordinates(mbs, body)
         blade_e.append(_energy(M, v, idx))
         fam, amp = _blade_shape(mbs, body, M, v)
@@ -261,7 +262,7 @@ def _turbine_label(model, M, v):
     psi = np.array([p for p, _ in model._root0])
     if abs(a.sum()) > 0.8 * np.abs(a).sum():
         return f"{fam} collective", 0.0
-    if model.options.rotor.kind == "parked":
+    if model.options.rotor.mode == "parked":
         return f"{fam} cyclic", 0.0
     fw = abs((a * np.exp(-1j * psi)).sum())      # amplitude pattern advancing with azimuth
     bw = abs((a * np.exp(1j * psi)).sum())

@@ -13,7 +13,7 @@ def craig_bampton(fe: BeamFE, n_modes: int, interface: tuple[int, ...] = (),
     constraint mode per interface DOF, and optional static correction shapes ``K^-1 B`` for load
     patterns ``B`` (n_dof, k), made mass-orthogonal to the rest (residual flexibility for
     distributed loads). Returns (T (n_dof, m), number of normal modes)."""
-    clamped = (0,) + tuple(interface)
+    clamped = (0, *tuple(interface))
     _, phi = fe.modes(clamped=clamped, n=n_modes)
     cols = [phi]
     free = fe.free_dofs((0,))

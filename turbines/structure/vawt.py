@@ -3,7 +3,8 @@
 One rigid central body (tower and cross arm) turns about the vertical axis on a revolute joint
 to the ground; every blade of every group is clamped at its root to the central body (pitch
 fixed per group); point masses (secondary rotors) sit on the blades. Blade models are chosen by
-name (:mod:`turbines.structure.bodies`). The rotor degree of freedom is either imposed (a velocity-level
+name (:mod:`turbines.structure.bodies`). The rotor degree of freedom is either imposed (a
+velocity-level
 constraint holds the speed; its reaction is the rotor torque) or free against a resistant
 torque, and can be switched between the two during a run (D2.6's procedure).
 
@@ -12,55 +13,49 @@ counter-clockwise seen from above; VAWT blade-root frames). Arrays in and out ar
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 import pandas as pd
 
+from ..channels import Channel, ChannelSet
 from ..definition import frames
 from ..definition.blade_geometry import structural_stations
 from ..definition.vawt import VawtDefinition
 from ..errors import DefinitionError
+from ..typed import Config, option
 from .beamfe import blade_fe
 from .bodies import BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade, blade_stations
+from .drive import Drive, DriveElement
 from .mass import MassProperties, lumps_properties, tributary_lumps, with_point_masses
 from .simulation import SimulationModel
 
+_AXIS = np.array([0.0, 0.0, 1.0])          # the rotor's spin axis, global z
+
 
 @dataclass(frozen=True)
-class VawtOptions:
+class VawtOptions(Config):
     """How to build the rotor model.
 
     ``blade`` : body model of every blade (``rigid``, ``cms``, ``beam``).
-    ``omega_rad_s`` : imposed (or initial) rotor speed [rad/s].
-    ``imposed`` : start with the speed imposed by a constraint (False: free rotor with
-        ``resistant_torque_nm``).
-    ``ramp_s`` : smooth speed ramp from rest over this time [s] (imposed only); 0 starts at speed.
-    ``resistant_torque_k`` : free rotor: the resistant torque is
-        ``resistant_torque_nm + resistant_torque_k * omega^2`` [N m] (k in N m s^2).
-    ``azimuth_deg`` : initial rotor azimuth psi [deg].
+    ``drive`` : the rotor drive (:class:`~turbines.structure.drive.Drive`: imposed speed,
+        free against Q = torque_nm + torque_k_nm_s2 omega^2, or parked; speed default the
+        definition's design speed; ``azimuth_deg`` the initial rotor azimuth psi).
     ``load_points`` : per group name, the number of equal strips (load points at their centres
         on the pitch axis, 25 % chord); default the definition's (72 upper, 67 lower).
     """
 
-    blade: BodyOptions = field(default_factory=lambda: BodyOptions(model="cms"))
-    omega_rad_s: float = 0.83
-    imposed: bool = True
-    ramp_s: float = 0.0
-    resistant_torque_nm: float = 0.0
-    resistant_torque_k: float = 0.0
-    azimuth_deg: float = 0.0
-    gravity: bool = True
-    load_points: dict | None = None
-    threads: int = 1
+    blade: BodyOptions = option(BodyOptions(model="cms"), doc="body model of every blade")
+    drive: Drive = option(Drive(), doc="rotor drive")
+    gravity: bool = option(True)
+    load_points: Mapping[str, int] | None = option(None, ge=1,
+                                                   doc="load points per blade group")
+    threads: int = option(1, ge=1, doc="Exudyn threads")
 
-    def __post_init__(self):
-        for name in ("omega_rad_s", "ramp_s"):
-            v = getattr(self, name)
-            if not np.isfinite(v) or v < 0:
-                raise DefinitionError("must be a finite number >= 0", None, name, v)
+    def _check(self):
         if self.blade.model == "ancf":
             raise DefinitionError("ancf blades cannot be time-integrated (Exudyn 1.13); use "
                                   "rigid, cms or beam", None, "blade.model", "ancf")
@@ -95,9 +90,23 @@ class BladeInfo:
     chord: np.ndarray
 
 
-CHANNEL_UNITS = {"time": "s", "rotorAzimuth": "rad", "rotorAzimuth_d26": "rad",
-                 "rotorSpeed": "rad/s", "driveTorque": "N m", "rotorPower": "W",
-                 "aeroTorque": "N m", "aeroPower": "W", "imposed": "-"}
+#: the model's channels (docs/xrotor.md); blade names are upper1, ..., lower2
+CHANNELS = ChannelSet([
+    Channel("time", "s", "simulation time"),
+    Channel("rotorAzimuth", "rad", "rotor azimuth psi, wrapped to 0..2 pi"),
+    Channel("rotorAzimuth_d26", "rad", "rotor azimuth in D2.6's convention"),
+    Channel("rotorSpeed", "rad/s", "rotor speed about +z"),
+    Channel("driveTorque", "N m", "torque the rotor delivers to the drive (+ = power out)"),
+    Channel("rotorPower", "W", "drive torque times rotor speed"),
+    Channel("aeroTorque", "N m", "torque of the applied aerodynamic loads about the axis"),
+    Channel("aeroPower", "W", "aerodynamic torque times rotor speed"),
+    Channel("imposed", "-", "1 while the speed is imposed, 0 when free"),
+    Channel("tipDeflection_*", "m", "tip displacement of a blade along global axis a"),
+    Channel("tipOutward_*", "m", "radial outward tip displacement of a blade"),
+    Channel("tipUp_*", "m", "vertical tip displacement of a blade"),
+    Channel("tipTwist_*", "rad", "elastic tip twist of a blade"),
+])
+CHANNEL_UNITS = CHANNELS.exact_units()
 
 
 class VawtModel(SimulationModel):
@@ -114,9 +123,12 @@ class VawtModel(SimulationModel):
         mbs = self.mbs = self.SC.AddSystem()
         g = defn.gravity_m_s2 if options.gravity else 0.0
         self.gravity = np.array([0.0, 0.0, -g])
-        self._imposed = options.imposed
-        omega0 = options.omega_rad_s if (not options.imposed or options.ramp_s == 0) else 0.0
-        psi0 = self._psi0 = np.radians(options.azimuth_deg)
+        d = options.drive
+        #: the drive's speed [rad/s]: imposed target, initial free speed, reference of the cms
+        #: geometric stiffness and of the streamtube induction steps
+        self.omega_ref = d.speed(defn.rotor_speed_rpm)
+        omega0 = d.initial_speed(defn.rotor_speed_rpm)
+        psi0 = self._psi0 = np.radians(d.azimuth_deg)
         R0 = frames.rotor_in_global(psi0)
         # ---------------------------------------------------------- central body
         cb = defn.central_body
@@ -138,19 +150,14 @@ class VawtModel(SimulationModel):
             rotation=R0, translation=[0.0, 0.0, 0.0])))
         self.bearing = mbs.AddObject(eii.GenericJoint(
             markerNumbers=[gm, rotor_marker], constrainedAxes=[1, 1, 1, 1, 1, 0]))
-        gn = mbs.AddNode(eii.NodePointGround())
-        gc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
-        rc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=5))
-        self._drive = mbs.AddObject(eii.CoordinateConstraint(
-            markerNumbers=[gc, rc], velocityLevel=True, offset=omega0,
-            activeConnector=options.imposed))
-        self._resistant = options.resistant_torque_nm if not options.imposed else 0.0
-        self._torque_load = mbs.AddLoad(eii.LoadTorqueVector(
-            markerNumber=rotor_marker, loadVector=[0.0, 0.0, -self._resistant]))
+        self.drive = DriveElement(mbs, d, defn.rotor_speed_rpm, self.rotor_node, 5, rotor_marker,
+                                  None, lambda: _AXIS, switchable=True)
+        if not self.drive.imposed:
+            self.drive.set_resistant_torque(d.torque_nm)
         # ---------------------------------------------------------- blades
         bopt = options.blade
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
-            bopt = bopt.replace(reference_speed_rad_s=options.omega_rad_s)
+            bopt = bopt.replace(reference_speed_rad_s=self.omega_ref)
         counts = options.load_points or {}
         unknown = set(counts) - {gr.name for gr in defn.groups}
         if unknown:
@@ -235,34 +242,23 @@ class VawtModel(SimulationModel):
 
     @property
     def imposed(self) -> bool:
-        return self._imposed
+        return self.drive.imposed
 
     def rotor_torque(self) -> float:
         """Torque [N m] the rotor delivers to the drive about +z (power out for positive
         speed): the speed constraint's reaction when imposed, the resistant torque when free."""
-        if not self._imposed:
-            return self._resistant
-        return float(np.asarray(self.mbs.GetObjectOutput(
-            self._drive, exu.OutputVariableType.Force)).ravel()[0])
+        return self.drive.torque()
 
     def release(self, resistant_torque_nm: float) -> None:
         """Remove the speed constraint and brake the rotor with a constant torque [N m]."""
-        if not np.isfinite(resistant_torque_nm):
-            raise ValueError(f"resistant torque must be finite (got {resistant_torque_nm})")
-        self.mbs.SetObjectParameter(self._drive, "activeConnector", False)
-        self.set_resistant_torque(resistant_torque_nm)
-        self._imposed = False
+        self.drive.release(resistant_torque_nm)
 
     def set_resistant_torque(self, torque_nm: float) -> None:
-        self._resistant = float(torque_nm)
-        self.mbs.SetLoadParameter(self._torque_load, "loadVector", [0.0, 0.0, -self._resistant])
+        self.drive.set_resistant_torque(torque_nm)
 
     def impose(self, omega_rad_s: float) -> None:
         """Hold the rotor speed at ``omega_rad_s`` [rad/s] from now on."""
-        self.mbs.SetObjectParameter(self._drive, "offset", float(omega_rad_s))
-        self.mbs.SetObjectParameter(self._drive, "activeConnector", True)
-        self.set_resistant_torque(0.0)
-        self._imposed = True
+        self.drive.impose(omega_rad_s)
 
     def scale_blade_damping(self, factor: float) -> None:
         """Multiply every blade's structural damping by ``factor`` relative to as built (1
@@ -274,20 +270,13 @@ class VawtModel(SimulationModel):
         self.restore_state(saved)    # ... which resets the state to the built one
 
     def _before_step(self, t, h):
-        o = self.options
-        if not self._imposed and o.resistant_torque_k:
-            w = self.rotor_speed()
-            self.set_resistant_torque(o.resistant_torque_nm + o.resistant_torque_k * w * w)
-        if self._imposed and o.imposed and o.ramp_s > 0 and t <= o.ramp_s + h:
-            x = min(t / o.ramp_s, 1.0)
-            self.mbs.SetObjectParameter(self._drive, "offset", o.omega_rad_s *
-                                        (x - np.sin(2 * np.pi * x) / (2 * np.pi)))
+        self.drive.before_step(t, h, self.rotor_speed())
 
     # ------------------------------------------------------------------ state I/O
     def save_state(self):
         """A copy of the system state (coordinates and velocities) to :meth:`restore_state`."""
-        return (self.mbs.systemData.GetSystemState(), self.time, self._imposed, self._resistant,
-                len(self._records))
+        return (self.mbs.systemData.GetSystemState(), self.time, self.drive.imposed,
+                self.drive.resistant, len(self._records))
 
     def restore_state(self, saved, keep_records: bool = False) -> None:
         """Return to a :meth:`save_state` state (and rotor mode); records made since are
@@ -308,7 +297,8 @@ class VawtModel(SimulationModel):
     def group_states(self, velocities: bool = True, lead: float = 0.0) -> list[GroupStates]:
         """States of every blade's stations (load points, then the tip) as arrays per blade
         group (blades, stations, ...), global, now or ``lead`` [s] ahead (second-order Taylor
-        step, :meth:`turbines.structure.bodies.Body.states`); batched for cms blades and cached for the
+        step, :meth:`turbines.structure.bodies.Body.states`); batched for cms blades and cached for
+        the
         current state, so loads and channels of one step share them. Without ``velocities``
         the velocity fields are None (cheaper; tabulated loads need none)."""
         key = (self.time, self._state_version, float(lead))
@@ -438,8 +428,8 @@ class VawtModel(SimulationModel):
               "rotorAzimuth_d26": float(frames.d26_azimuth(psi)), "rotorSpeed": w,
               "driveTorque": q, "rotorPower": q * w, "aeroTorque": (qa := self.aero_torque()),
               "aeroPower": qa * w,
-              "imposed": float(self._imposed)}
-        for info, d, (o, Rb, _) in zip(self.info, self.tip_deflections(), self._tip_ref):
+              "imposed": float(self.drive.imposed)}
+        for info, d, (_o, Rb, _) in zip(self.info, self.tip_deflections(), self._tip_ref):
             for a, v in zip("xyz", d):
                 ch[f"tipDeflection_{a}_{info.name}"] = float(v)
             dr = Rb @ d                       # rotor axes: radial outward and vertical parts
@@ -451,8 +441,7 @@ class VawtModel(SimulationModel):
         return ch
 
     def channel_units(self, columns) -> dict:
-        return {c: CHANNEL_UNITS.get(c, "rad" if c.startswith("tipTwist") else
-                                     "m" if c.startswith("tip") else "") for c in columns}
+        return CHANNELS.units(columns)
 
     # ------------------------------------------------------------------ mass properties
     def mass_properties(self) -> pd.DataFrame:
@@ -464,7 +453,8 @@ def rotor_mass_properties(defn: VawtDefinition,
                           blade_options: BodyOptions = BodyOptions(model="rigid")) -> pd.DataFrame:
     """Mass [kg], centre of mass [m] and inertia tensor [kg m^2] of each blade (and separately
     of each point mass on it) about its root in D2.6's root axes
-    (:data:`turbines.definition.frames.D26_ROOT_IN_BLADE_ROOT`), of the central body at its CG, and of the
+    (:data:`turbines.definition.frames.D26_ROOT_IN_BLADE_ROOT`), of the central body at its CG, and
+    of the
     whole rotor about the origin (rotor frame, azimuth 0), from the lumped masses the Exudyn
     bodies are built from (the rigid-body equivalent of each flexible body)."""
     rows = []

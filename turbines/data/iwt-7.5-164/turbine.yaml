@@ -24,7 +24,7 @@ operation:
   cut_out_wind_m_s: 25.0
   efficiency: 0.95             # Table 3-1 total efficiency
   air_density_kg_m3: 1.225
-  gravity_m_s2: 9.81           # the Bladed stability project sets 0; the report's turbine has gravity
+  gravity_m_s2: 9.81           # the Bladed stability project sets 0; the report has gravity
 blade:
   structure: blade/structure.csv
   geometry: blade/geometry.csv

@@ -81,7 +81,8 @@ class Body:
     def states(self, mbs, kin=None, lead: float = 0.0) -> States:  # pragma: no cover
         """Station kinematics now, or ``lead`` [s] ahead: the body's coordinates (or frames)
         moved on by a second-order Taylor step with their current velocities and accelerations
-        (:func:`turbines.definition.frames.advance_frame`). A load held constant over a time step acts
+        (:func:`turbines.definition.frames.advance_frame`). A load held constant over a time step
+        acts
         like its value at mid-step, so a coupling evaluates it at ``lead = h / 2``."""
         raise NotImplementedError
 

@@ -85,7 +85,6 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
                        options.reference_speed_rad_s**2 * KG_unit, o, R, stations, g, w, c,
                        foreshortening=options.foreshortening,
                        mode_damping=options.mode_damping)
-        body.KG_unit_r = KG_unit
         return body
     beta = betas if betas is not None else _calibrated_betas(blade, options, fe)
     n_el = options.n_elements or DEFAULT_ELEMENTS[model]
@@ -97,12 +96,9 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     if model == "beam":
         node_R = np.array([R @ _beam_node_frame(r) for r in _along_axis(nodes.r_ec,
                                                                            nodes.position)])
-        body = BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
-                        point_masses=point_masses)
-    else:
-        body = AncfBody(mbs, blade, arc, table, beta, o, R, glob, g, w, c)
-    body.body_rotation_ref = R
-    return body
+        return BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
+                        point_masses=point_masses, body_rotation=R)
+    return AncfBody(mbs, blade, arc, table, beta, o, R, glob, g, w, c)
 
 
 _BETA_CACHE: dict = {}
@@ -143,18 +139,21 @@ def _families_reduced(basis, labeller):
 class TowerBody:
     """A tower: ``body`` (the flexible body, base frame = global axes at the base) and
     ``top_marker``, a rigid marker at the tower top for the nacelle / RNA, whose reference frame
-    has the global orientation ``top_rotation_ref``."""
+    has the global orientation ``top_rotation_ref``; ``make_top_marker(mbs, rotation)`` adds a
+    further top marker turned by ``rotation``; ``clamp_joint`` is the base clamp (or None)."""
 
-    def __init__(self, body, top_marker, fe, top_rotation_ref):
+    def __init__(self, body, top_marker, fe, top_rotation_ref, make_top_marker, clamp_joint):
         self.body, self.top_marker, self.fe = body, top_marker, fe
         self.top_rotation_ref = top_rotation_ref
         self.model = body.model
+        self._make_top_marker = make_top_marker
+        self.clamp_joint = clamp_joint
 
     def attach_top(self, mbs, child_marker: int, child_rotation=np.eye(3)) -> int:
         """Rigidly join ``child_marker`` (global reference orientation ``child_rotation``) to
         the tower top (a top marker rotated by ``T^T C`` makes the joint frames coincide)."""
         rel = self.top_rotation_ref.T @ np.asarray(child_rotation)
-        top = self._top_marker(mbs, rel)
+        top = self._make_top_marker(mbs, rel)
         return mbs.AddObject(eii.GenericJoint(markerNumbers=[child_marker, top],
                                               constrainedAxes=[1] * 6))
 
@@ -208,18 +207,14 @@ def add_tower(mbs, tower, options: BodyOptions = BodyOptions(), base_position=(0
         glob = Stations(arc=st.arc, point=o + st.point @ Rb.T,
                         frame=np.einsum("ij,njk->nik", Rb, st.frame))
         body = BeamBody(mbs, pos, np.repeat(R_node[None], len(z), 0), z, fe.sections, beta,
-                        glob, g, zero, zero)
-        body.body_rotation_ref = Rb
+                        glob, g, zero, zero, body_rotation=Rb)
         top_marker = body.node_markers[-1]
         top_R = R_node
 
         def make_top(mbs_, rel):
             return mbs_.AddMarker(eii.MarkerNodeRigid(nodeNumber=body.nodes[-1], localHT=exu.HT(
                 rotation=rel, translation=[0.0, 0.0, 0.0])))
-    if clamp:
-        body._clamp_joint = body.clamp(mbs)
-    tb = TowerBody(body, top_marker, fe, top_R)
-    tb._top_marker = make_top
-    return tb
+    clamp_joint = body.clamp(mbs) if clamp else None
+    return TowerBody(body, top_marker, fe, top_R, make_top, clamp_joint)
 
 

@@ -17,7 +17,7 @@ from .base import Body, States, Stations, _beam_node_frame, _frame_loads, _outpu
 class _NodeChain(Body):
     """Stations interpolated between the nodes of a beam chain (rigid-body nodes)."""
 
-    _dampers: list = []      # (connector item, damping matrix as built)
+    _dampers: tuple = ()     # (connector item, damping matrix as built); set per body
 
     def scale_damping(self, mbs, factor: float) -> None:
         for item, D in self._dampers:
@@ -48,7 +48,7 @@ class _NodeChain(Body):
 
     def root_frame(self, mbs):
         R0 = _output(mbs, self.nodes[0], "RotationMatrix").reshape(3, 3)
-        R = R0 @ self.root_rotation_ref.T @ getattr(self, "body_rotation_ref", np.eye(3))
+        R = R0 @ self.root_rotation_ref.T @ self.body_rotation_ref
         return _output(mbs, self.nodes[0], "Position"), R
 
     def node_states(self, mbs, lead: float = 0.0):
@@ -89,14 +89,14 @@ class _NodeChain(Body):
         return a, np.zeros_like(a)
 
     def accelerations(self, mbs):
-        p, R, v, w = self.node_states(mbs)
+        p, R, _v, w = self.node_states(mbs)
         a, al = self.node_accelerations(mbs)
         _, arm, _ = self._positions(p, R)
         return frames.point_acceleration(self._interpolate(a), self._interpolate(al),
                                          self._interpolate(w), arm)
 
     def mass_points(self, mbs, kin=None):
-        p, R, v, w = self.node_states(mbs)
+        p, R, _v, w = self.node_states(mbs)
         a, al = self.node_accelerations(mbs)
         arm = np.einsum("nij,nj->ni", R, self._com_local)
         acc = frames.point_acceleration(a, al, w, arm)
@@ -126,8 +126,10 @@ class BeamBody(_NodeChain):
     """Geometrically exact beam (see module docstring)."""
 
     def __init__(self, mbs, node_pos, node_R, node_arc, sections, beta, stations, gravity,
-                 omega, centre, ancf=False, point_masses=()):
+                 omega, centre, ancf=False, point_masses=(), body_rotation=None):
         self.model = "ancf" if ancf else "beam"
+        #: global <- body frame of the reference state (blade root or tower base)
+        self.body_rotation_ref = np.eye(3) if body_rotation is None else np.asarray(body_rotation)
         self._node_ref = (node_pos, node_R)
         lumps = with_point_masses(tributary_lumps(sections, node_arc), node_arc, point_masses)
         self.nodes = []
@@ -190,6 +192,7 @@ class AncfBody(_NodeChain):
 
     def __init__(self, mbs, blade, arc, sections, beta, o, R, stations, gravity, omega, centre):
         self.model = "ancf"
+        self.body_rotation_ref = np.asarray(R, float)      # global <- blade root
         st = structural_stations(blade, arc)
         straight = np.column_stack([np.zeros_like(arc), np.zeros_like(arc), arc])
         # frames with the twist only: remove the prebend slope from the principal axes

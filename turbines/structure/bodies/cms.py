@@ -82,8 +82,9 @@ class CmsBody(Body):
         # load recovery uses one lump per FE node at its mass centre (rotary inertia aside)
         cg = np.array([fe.frame[i] @ l[1] for i, l in enumerate(lumps)])
         self._lump_pos = fe.position + cg
-        self._lump_mass = np.array([l[0] for l in lumps])
-        self._lump_shapes = np.array([basis[6 * i:6 * i + 3] - frames.skew(cg[i]) @ basis[6 * i + 3:6 * i + 6]
+        self.lump_mass = np.array([l[0] for l in lumps])
+        self._lump_shapes = np.array([basis[6 * i:6 * i + 3]
+                                      - frames.skew(cg[i]) @ basis[6 * i + 3:6 * i + 6]
                                       for i in range(fe.n_nodes)])
         M_r = basis.T @ fe.M @ basis
         K_r = basis.T @ fe.K @ basis
@@ -162,6 +163,12 @@ class CmsBody(Body):
         c.SetWithDenseMatrix(self.K0_r + omega**2 * KG_unit, useDenseMatrix=True)
         mbs.SetObjectParameter(self.body, "stiffnessMatrixReduced", c)
 
+    @property
+    def layout(self) -> StationLayout:
+        """The station and lump shapes (:class:`StationLayout`)."""
+        return StationLayout(self._point, self._frames, self._u, self._r, self.foreshortening,
+                             self._lump_pos, self._lump_shapes)
+
     def interface_offset(self, k: int) -> np.ndarray:
         """Offset of FE node k from the average of its six mass points (body frame): a
         MarkerSuperElementRigid sits at that average plus its offset."""
@@ -185,7 +192,7 @@ class CmsBody(Body):
 
     def _point_acc(self, mbs, local0, shapes, kin=None):
         """Accelerations and positions of body points ``local0`` (k,3) with shapes (k,3,nm)."""
-        r, A, v, w, a0, al, q, qd, qdd = kin or self.kinematics(mbs)
+        r, A, _v, w, a0, al, q, qd, qdd = kin or self.kinematics(mbs)
         arm = (local0 + shapes @ q) @ A.T
         rel_v = (shapes @ qd) @ A.T
         rel_a = (shapes @ qdd) @ A.T
@@ -200,7 +207,7 @@ class CmsBody(Body):
 
     def mass_points(self, mbs, kin=None):
         acc, pos = self._point_acc(mbs, self._lump_pos, self._lump_shapes, kin)
-        return self.fe.arc, self._lump_mass, pos, acc
+        return self.fe.arc, self.lump_mass, pos, acc
 
     def modal_coordinates(self, mbs):
         q = np.asarray(mbs.GetNodeOutput(self.modal_node, exu.OutputVariableType.Coordinates))
@@ -244,6 +251,22 @@ class CmsBody(Body):
                                                                      moment @ A)
         for load, value in zip(self._modal_loads, gen):
             mbs.SetLoadParameter(load, "load", float(value))
+
+
+class StationLayout(NamedTuple):
+    """What :class:`~turbines.structure.bodies.cms_set.CmsBladeSet` stacks from each body:
+    station ``point`` (n, 3) and ``frames`` (n, 3, 3) in the body frame, translation shapes
+    ``u`` (n, 3, modes) and rotation shapes ``r`` (n, 3, modes) at the stations, the
+    ``foreshortening`` (or None), lump positions (k, 3) and lump translation shapes (k, 3,
+    modes)."""
+
+    point: np.ndarray
+    frames: np.ndarray
+    u: np.ndarray
+    r: np.ndarray
+    foreshortening: object
+    lump_pos: np.ndarray
+    lump_shapes: np.ndarray
 
 
 class Kinematics(NamedTuple):
@@ -308,8 +331,8 @@ class Foreshortening:
         """Position and velocity corrections (..., n, 3) [m, m/s] for modal coordinates
         q, qd (..., nm); the velocity correction is None without ``qd``."""
         q = np.asarray(q, float)
-        qq = (q[..., :, None] * q[..., None, :]).reshape(q.shape[:-1] + (-1,))
-        shape = q.shape[:-1] + (3, self._n)
+        qq = (q[..., :, None] * q[..., None, :]).reshape((*q.shape[:-1], -1))
+        shape = (*q.shape[:-1], 3, self._n)
         dp = np.swapaxes(((qq @ self._H.T) @ self._Wt.T).reshape(shape), -1, -2)
         if qd is None:
             return dp, None

@@ -14,16 +14,22 @@ class CmsBladeSet:
 
     def __init__(self, bodies: list):
         self.bodies = bodies
-        b0 = bodies[0]
-        self.point, self.frames, self.u, self.r = b0._point, b0._frames, b0._u, b0._r
+        lay = bodies[0].layout
+        self.point, self.frames, self.u, self.r = lay.point, lay.frames, lay.u, lay.r
         n, _, nm = self.u.shape
         # station shapes as 2D matrices: one matmul per step instead of einsums
         self._U = self.u.reshape(3 * n, nm)
         self._Rs = self.r.reshape(3 * n, nm)
-        self._fs = b0.foreshortening
+        self._fs = lay.foreshortening
         self._identity_frames = bool(np.allclose(self.frames, np.eye(3), atol=1e-14))
-        self._lump_local = b0._lump_pos
-        self._lump_S = b0._lump_shapes.reshape(-1, nm)          # (3 k, nm)
+        self._lump_local = lay.lump_pos
+        self._lump_S = lay.lump_shapes.reshape(-1, nm)          # (3 k, nm)
+        self._cache = None        # the stacked states of the step (set by states)
+
+    @property
+    def has_states(self) -> bool:
+        """States were evaluated this step (loads can then be applied in one batch)."""
+        return self._cache is not None
 
     def _stacked(self, mbs, lead: float = 0.0):
         """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) and moved
@@ -51,7 +57,7 @@ class CmsBladeSet:
         """What the output channels need, from one read of the coordinates, arrays per blade
         (B, ...), global: station positions (n,3), lumped-mass positions and accelerations
         (k,3) (as :meth:`CmsBody.mass_points`), root (frame) positions (3,) and rotations."""
-        r, A, v, w, a0, al, q, qd, qdd = self._stacked(mbs)
+        r, A, _v, w, a0, al, q, qd, qdd = self._stacked(mbs)
         B, k = len(q), len(self._lump_local)
         AT = A.transpose(0, 2, 1)
         stations = r[:, None] + self._local(q)[0] @ AT
@@ -88,7 +94,7 @@ class CmsBladeSet:
     def apply_loads(self, mbs, force, moment):
         """force, moment (B, n, 3) global at the stations as the last :meth:`states` gave them
         (same lead)."""
-        r, A, q, arm = self._cache
+        _r, A, _q, arm = self._cache
         B, n = force.shape[:2]
         F = (force @ A).reshape(B, 3 * n)                           # body axes
         M = (moment @ A).reshape(B, 3 * n)

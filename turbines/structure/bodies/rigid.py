@@ -21,14 +21,15 @@ class RigidBody(Body):
         m, com, J = mp.mass, mp.cg, mp.inertia_about()
         self.mass_kg, self.com, self.inertia = m, com, J
         self._lump_arc = fe.arc.copy()
-        self._lump_mass = np.array([l[0] for l in lumps])
+        self.lump_mass = np.array([l[0] for l in lumps])
         self._lump_pos = np.array([p + fe.frame[i] @ l[1] for i, (l, p) in
                                    enumerate(zip(lumps, fe.position))])
         v0 = cross_rows(omega, origin - centre)
+        rbu = exu.rigidBodyUtilities
+        ep0 = rbu.RotationMatrix2EulerParameters(rotation)
         self.node = mbs.AddNode(eii.NodeRigidBodyEP(
-            referenceCoordinates=list(origin) + list(exu.rigidBodyUtilities.RotationMatrix2EulerParameters(rotation)),
-            initialVelocities=list(v0) + list(exu.rigidBodyUtilities.AngularVelocity2EulerParameters_t(
-                omega, exu.rigidBodyUtilities.RotationMatrix2EulerParameters(rotation)))))
+            referenceCoordinates=list(origin) + list(ep0),
+            initialVelocities=list(v0) + list(rbu.AngularVelocity2EulerParameters_t(omega, ep0))))
         self.body = mbs.AddObject(eii.ObjectRigidBody(
             nodeNumber=self.node, mass=m, centerOfMass=list(com),
             inertia=inertia6(J)))
@@ -60,10 +61,11 @@ class RigidBody(Body):
         r, A, v, w = self._pose(mbs, lead)
         arm = self._local @ A.T
         return States(position=r + arm, rotation=A @ self._frames,
-                      velocity=v + cross_rows(w, arm), angular_velocity=np.repeat(w[None], len(arm), 0))
+                      velocity=v + cross_rows(w, arm),
+                      angular_velocity=np.repeat(w[None], len(arm), 0))
 
     def _rigid_acc(self, mbs, local):
-        r, A, v, w = self._pose(mbs)
+        r, A, _v, w = self._pose(mbs)
         a0 = _output(mbs, self.node, "Acceleration")
         al = _output(mbs, self.node, "AngularAcceleration")
         arm = local @ A.T
@@ -74,11 +76,11 @@ class RigidBody(Body):
 
     def mass_points(self, mbs, kin=None):
         acc, pos = self._rigid_acc(mbs, self._lump_pos)
-        return self._lump_arc, self._lump_mass, pos, acc
+        return self._lump_arc, self.lump_mass, pos, acc
 
     def apply_loads(self, mbs, force, moment=None, lead: float = 0.0):
         force, moment = self._check_loads(force, moment)
-        r, A, _, _ = self._pose(mbs, lead)
+        _r, A, _, _ = self._pose(mbs, lead)
         arm = self._local @ A.T
         mbs.SetLoadParameter(self._loads[0], "loadVector", list(force.sum(0)))
         mbs.SetLoadParameter(self._loads[1], "loadVector",
