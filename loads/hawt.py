@@ -25,17 +25,14 @@ from .wind import WindField
 
 
 class AeroCoupling(Coupling):
-    """The pre-step update: read blade states, compute BEM loads, apply them.
+    """The BEM pre-step update: read the blade states, compute the loads with
+    :class:`aero.coupling.UnsteadyBEM` in the ``wind`` (:class:`WindField`), apply them at the
+    load stations (global forces [N] and moments [N m]).
 
-    Exudyn holds the loads constant over the step, which acts like their value at mid-step.
-    With ``midstep`` (default) they are evaluated there: at the blade states moved half a step
-    ahead (second-order Taylor step with the current accelerations, :meth:`Body.states`) and
-    at that time. Loads from the step's start state lag by half a step; that lag takes damping
-    from the blade modes (flexible IWT, 11 m/s, 60 s): at h = 0.02 s a 2.9 Hz edgewise mode
-    grows over a minute (flap root-moment std x2.3), at 0.04 s power is +2.3 % and the flap
-    std x5.8. With mid-step loads (and rho_inf = 0.6, :class:`TurbineOptions`) h = 0.04 s is
-    within 0.03 % (means) and 1 % (standard deviations) of h = 0.01 s at 8, 11 and 15 m/s
-    (tests/test_coupling.py, docs/aero-hawt.md).
+    With ``midstep`` (default) the loads are evaluated at mid-step (:class:`Coupling`): loads
+    from the step's start state lag by half a step, which takes damping from the blade modes
+    (measured in docs/aero-hawt.md, "mid-step loads"). ``station_blades`` are the blades
+    (numbered from 1) with per-station channels.
     """
 
     CHANNELS = ChannelSet([
@@ -124,9 +121,8 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
         outputs=OutputConfig(dt_s=output_dt), duration_s=duration, time_step_s=h)
 
 
-#: above this mean share of stalled elements a run counts as stalled (stall_warnings): the IWT
-#: at 15 m/s and fine pitch (13 % stalled) has edgewise peaks +2 % off at 0.02 s, at 20 m/s
-#: (68 %) +9 %
+#: above this mean share [-] of stalled elements a run counts as stalled (stall_warnings;
+#: the measurements behind it: docs/aero-hawt.md, deep-stall rows)
 STALLED_SHARE = 0.25
 #: the step that stalled runs want for peak loads [s] (docs/aero-hawt.md, deep-stall rows)
 STALL_STEP_S = 0.01
@@ -134,9 +130,8 @@ STALL_STEP_S = 0.01
 
 def stall_warnings(df: pd.DataFrame, h: float) -> list[str]:
     """Warnings for a run whose blades spent a sizeable share in stall with a step coarser
-    than :data:`STALL_STEP_S`: stall-induced vibration makes the edgewise and torsion peaks
-    converge only at first order in h (+9 % at 0.02 s, +18 % at 0.04 s against 0.005 s on the
-    IWT at 20 m/s and fine pitch; means within 0.1 %)."""
+    than :data:`STALL_STEP_S` [s]: stall-induced vibration makes the edgewise and torsion
+    peaks converge only at first order in h (docs/aero-hawt.md)."""
     if "stalledFraction" not in df or not len(df):
         return []
     share = float(df["stalledFraction"].mean())

@@ -56,12 +56,10 @@ class TorqueCase(Config):
     ``damping`` sets modal damping ratios per mode family, ``mode_damping`` per mode (the
     first modes of each blade in frequency order, cms blades).
 
-    Time step ``h`` [s], default: 0.04 for tabulated loads on rigid or cms blades (loads at
-    mid-step; the result moves by 0.4 % down to 0.01 s because the lower blades' edge mode
-    sits on 4P: cms 7398.1, 7399.1, 7370.3 kN m at 0.04, 0.02, 0.01 s; the stiff variant
-    within 0.1 %; docs/xrotor.md), 0.02 for live streamtube loads and for beam blades (the
-    Newton iteration of the geometrically exact beam does not converge at 0.04 s when loads
-    change suddenly).
+    Time step ``h`` [s], default: 0.04 for tabulated loads on rigid or cms blades, 0.02 for
+    live streamtube loads and for beam blades (the Newton iteration of the geometrically exact
+    beam does not converge at 0.04 s when loads change suddenly); the time-step study is in
+    docs/xrotor.md.
     """
 
     turbine: str = option("xrotor", doc="shipped name or definition folder")

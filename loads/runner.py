@@ -1,7 +1,7 @@
-"""Running one load case: build the model from a :class:`LoadCase`, run it with progress,
-write the channels (Parquet, units in the file's metadata) and a summary (JSON: mean, std,
-min, max per channel, procedure results, status). Files are written atomically; a run that
-diverges or is interrupted keeps what it computed and says why it stopped."""
+"""Running one load case: build the model from a :class:`~loads.config.RunConfig`, run it
+with progress, write the channels (Parquet, units in the file's metadata) and a summary (JSON:
+mean, std, min, max per channel, procedure results, status). Files are written atomically; a
+run that diverges or is interrupted keeps what it computed and says why it stopped."""
 from __future__ import annotations
 
 import io

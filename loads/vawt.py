@@ -53,9 +53,7 @@ class TabulatedLoads(Coupling):
     midstep : bool
         Look the loads up at the azimuth of mid-step and project them on the deformed frames
         moved half a step ahead (where a load held over the step acts; default). Projecting on
-        the step-start frames lags the elastic twist: the stiff variant's torque then moves by
-        0.20 % between h = 0.04 and 0.02 s, against 0.04 % at mid-step (the baseline blades are
-        dominated by their 4P-resonant edge mode either way; docs/xrotor.md).
+        the step-start frames lags the elastic twist (measured in docs/xrotor.md).
     """
 
     def __init__(self, model: VawtModel, tables: LoadTables, wind, frame: str = "deformed",

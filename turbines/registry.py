@@ -29,6 +29,11 @@ class Registry:
         self._docs[name] = doc
         return entry
 
+    def unregister(self, name: str) -> None:
+        """Remove ``name`` (plugins and tests that register temporarily)."""
+        self.get(name)
+        del self._entries[name], self._docs[name]
+
     def decorator(self, name: str, doc: str = "") -> Callable:
         """``@registry.decorator(name)`` registers the decorated object."""
         def decorate(obj):

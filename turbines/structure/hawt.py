@@ -52,10 +52,9 @@ class TurbineOptions(Config):
     points (at the quarter chord, c2 frames); ``section_stations`` the arcs where sectional loads
     are recovered (force summation, about 1 ms per output; empty by default). ``threads`` is
     Exudyn's thread count (2 helps beam blades on 2 cores). ``spectral_radius`` is the
-    generalized-alpha rho_inf: 0.6 adds 0.25 % algorithmic damping to a 2.9 Hz (edgewise)
-    blade mode at h = 0.04 s (0.004 % at the 0.7 Hz first flap mode), which keeps the live-BEM
-    coupling of the flexible IWT stable over long runs at that step; at 0.8 that lightly
-    damped mode grows slowly (flap root-moment std x1.7 after 60 s; tests/test_coupling.py).
+    generalized-alpha rho_inf: 0.6 damps the lightly damped 2.9 Hz edgewise blade mode enough
+    to keep the live-BEM coupling of the flexible IWT stable at h = 0.04 s (the algorithmic
+    damping per mode is in docs/aero-hawt.md).
     """
 
     blade: BodyOptions = option(BodyOptions(model="cms"), doc="blade body")

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import hashlib
+from typing import NamedTuple
 
 import exudyn as exu
 import exudyn.itemInterface as eii
@@ -16,7 +17,7 @@ from ..reduction import blade_families, craig_bampton, tower_families, uniform_l
 from .base import Body, Stations, _along_axis, _beam_node_frame, blade_stations
 from .chain import AncfBody, BeamBody
 from .cms import CmsBody
-from .options import DEFAULT_ELEMENTS, DEFAULT_MODES, BodyOptions
+from .options import BODY_MODELS, DEFAULT_ELEMENTS, DEFAULT_MODES, BodyOptions
 from .rigid import RigidBody
 
 
@@ -30,6 +31,79 @@ def _damping_betas(fe: BeamFE, damping, families_of, n=16) -> dict:
     first = 2 * damping["other"] / (2 * np.pi * f[0])
     return {k: beta.get(k, first) for k in ("flap", "edge", "torsion", "axial", "fore-aft",
                                              "side-side")}
+
+
+class BladeSpec(NamedTuple):
+    """Everything a blade builder needs (the registry entry of a body model is a function
+    ``builder(spec) -> Body``): the Exudyn system, definition and options, the project FE and
+    its lumps, root ``origin`` [m] and ``rotation`` (global <- B), the stations (body frame),
+    gravity [m/s^2], initial angular velocity [rad/s] and its centre [m], the cms rotation
+    axis and point (body frame, or None), beam damper factors (or None) and point masses."""
+
+    mbs: object
+    blade: object
+    options: BodyOptions
+    fe: BeamFE
+    lumps: list
+    origin: np.ndarray
+    rotation: np.ndarray
+    stations: Stations
+    gravity: np.ndarray
+    omega: np.ndarray
+    centre: np.ndarray
+    rotation_axis_body: np.ndarray | None
+    rotation_point_body: np.ndarray | None
+    betas: dict | None
+    point_masses: tuple
+
+
+def _rigid_blade(s: BladeSpec) -> Body:
+    return RigidBody(s.mbs, s.fe, s.lumps, s.origin, s.rotation, s.stations, s.gravity,
+                     s.omega, s.centre)
+
+
+def _cms_blade(s: BladeSpec) -> Body:
+    o, R, w, c, opt, fe = s.origin, s.rotation, s.omega, s.centre, s.options, s.fe
+    basis, _ = craig_bampton(fe, opt.n_modes or DEFAULT_MODES["blade"],
+                             static_loads=uniform_load_patterns(fe, opt.static_order)
+                             if opt.static_modes else None)
+    axis, point = s.rotation_axis_body, s.rotation_point_body
+    if axis is None:
+        axis = R.T @ w if np.linalg.norm(w) > 0 else np.array([1.0, 0.0, 0.0])
+        point = R.T @ (c - o)
+    KG, _ = fe.rotation_matrices(axis, point)
+    KG_unit = basis.T @ KG @ basis
+    return CmsBody(s.mbs, fe, s.lumps, basis, _families_reduced(basis, blade_families(fe)),
+                   opt.damping, opt.reference_speed_rad_s**2 * KG_unit, o, R, s.stations,
+                   s.gravity, w, c, foreshortening=opt.foreshortening,
+                   mode_damping=opt.mode_damping)
+
+
+def _chain_blade(s: BladeSpec) -> Body:
+    """``beam`` and ``ancf``: nodes along the span, damper factors calibrated on the body."""
+    o, R, opt, blade = s.origin, s.rotation, s.options, s.blade
+    beta = s.betas if s.betas is not None else _calibrated_betas(blade, opt, s.fe)
+    n_el = opt.n_elements or DEFAULT_ELEMENTS[opt.model]
+    arc = np.linspace(0.0, blade.arc_length_m, n_el + 1)
+    table, _ = blade_sections(blade)
+    glob = Stations(arc=s.stations.arc, point=o + s.stations.point @ R.T,
+                    frame=np.einsum("ij,njk->nik", R, s.stations.frame))
+    if opt.model == "ancf":
+        return AncfBody(s.mbs, blade, arc, table, beta, o, R, glob, s.gravity, s.omega,
+                        s.centre)
+    nodes = structural_stations(blade, arc)
+    node_R = np.array([R @ _beam_node_frame(r) for r in _along_axis(nodes.r_ec,
+                                                                       nodes.position)])
+    return BeamBody(s.mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, s.gravity,
+                    s.omega, s.centre, point_masses=s.point_masses, body_rotation=R)
+
+
+BODY_MODELS.register("rigid", _rigid_blade, "one rigid body with the blade's mass properties")
+BODY_MODELS.register("beam", _chain_blade,
+                     "geometrically exact beam (ObjectBeamGeometricallyExact)")
+BODY_MODELS.register("ancf", _chain_blade, "ANCF beam (straight blades; modal analysis only)")
+BODY_MODELS.register("cms", _cms_blade,
+                     "floating-frame Craig-Bampton body (ObjectFFRFreducedOrder)")
 
 
 def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0, 0, 0),
@@ -53,9 +127,6 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     """
     o = np.asarray(root_position, float)
     R = np.asarray(root_rotation, float)
-    g = np.asarray(gravity, float)
-    w = np.asarray(angular_velocity, float)
-    c = np.asarray(rotation_centre, float)
     stations = blade_stations(blade) if stations is None else stations
     model = options.model
     if point_masses and model == "ancf":
@@ -68,37 +139,11 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
                     point_masses=[(nearest(fe.arc, a), m, np.zeros(3), np.zeros((3, 3)))
                                   for a, m in point_masses])
     lumps = with_point_masses(tributary_lumps(fe.sections, fe.arc), fe.arc, point_masses)
-    if model == "rigid":
-        return RigidBody(mbs, fe, lumps, o, R, stations, g, w, c)
-    if model == "cms":
-        basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["blade"],
-                                 static_loads=uniform_load_patterns(fe, options.static_order)
-                                 if options.static_modes else None)
-        axis, point = rotation_axis_body, rotation_point_body
-        if axis is None:
-            axis = R.T @ w if np.linalg.norm(w) > 0 else np.array([1.0, 0.0, 0.0])
-            point = R.T @ (c - o)
-        KG, _ = fe.rotation_matrices(axis, point)
-        KG_unit = basis.T @ KG @ basis
-        body = CmsBody(mbs, fe, lumps, basis,
-                       _families_reduced(basis, blade_families(fe)), options.damping,
-                       options.reference_speed_rad_s**2 * KG_unit, o, R, stations, g, w, c,
-                       foreshortening=options.foreshortening,
-                       mode_damping=options.mode_damping)
-        return body
-    beta = betas if betas is not None else _calibrated_betas(blade, options, fe)
-    n_el = options.n_elements or DEFAULT_ELEMENTS[model]
-    arc = np.linspace(0.0, blade.arc_length_m, n_el + 1)
-    nodes = structural_stations(blade, arc)
-    table, _ = blade_sections(blade)
-    glob = Stations(arc=stations.arc, point=o + stations.point @ R.T,
-                    frame=np.einsum("ij,njk->nik", R, stations.frame))
-    if model == "beam":
-        node_R = np.array([R @ _beam_node_frame(r) for r in _along_axis(nodes.r_ec,
-                                                                           nodes.position)])
-        return BeamBody(mbs, o + nodes.position @ R.T, node_R, arc, table, beta, glob, g, w, c,
-                        point_masses=point_masses, body_rotation=R)
-    return AncfBody(mbs, blade, arc, table, beta, o, R, glob, g, w, c)
+    spec = BladeSpec(mbs, blade, options, fe, lumps, o, R, stations,
+                     np.asarray(gravity, float), np.asarray(angular_velocity, float),
+                     np.asarray(rotation_centre, float), rotation_axis_body,
+                     rotation_point_body, betas, tuple(point_masses))
+    return BODY_MODELS.get(model)(spec)
 
 
 _BETA_CACHE: dict = {}

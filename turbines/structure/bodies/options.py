@@ -9,12 +9,9 @@ from ...errors import DefinitionError
 from ...registry import Registry
 from ...typed import Config, option
 
-#: body models by name (the builders in :mod:`.build` dispatch on them)
+#: body models by name: each entry is its blade builder, ``builder(spec) -> Body``, registered
+#: in :mod:`.build` (imported with the package, before any option is validated)
 BODY_MODELS = Registry("body model")
-BODY_MODELS.register("rigid", doc="one rigid body with the blade's mass properties")
-BODY_MODELS.register("beam", doc="geometrically exact beam (ObjectBeamGeometricallyExact)")
-BODY_MODELS.register("ancf", doc="ANCF beam (straight blades; modal analysis only)")
-BODY_MODELS.register("cms", doc="floating-frame Craig-Bampton body (ObjectFFRFreducedOrder)")
 DEFAULT_DAMPING = MappingProxyType({"flap": 0.005, "edge": 0.005, "torsion": 0.005,
                                     "fore-aft": 0.01, "side-side": 0.01, "axial": 0.005,
                                     "other": 0.005})
