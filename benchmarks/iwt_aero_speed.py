@@ -18,15 +18,17 @@ from loads.build import build
 from loads.hawt import steady_wind
 from turbines.structure.bodies import BodyOptions
 
-CASES = [("cms (8 modes + 3 static)", "cms", 0.04, 0.1),
-         ("cms (8 modes + 3 static)", "cms", 0.04, 0.05),
+# output intervals are whole multiples of the step (uniform output times): at h = 0.04 s the
+# nearest to 10 and 20 Hz are 12.5 and 25 Hz
+CASES = [("cms (8 modes + 3 static)", "cms", 0.04, 0.08),
+         ("cms (8 modes + 3 static)", "cms", 0.04, 0.04),
          ("cms (8 modes + 3 static)", "cms", 0.02, 0.1),
-         ("rigid", "rigid", 0.04, 0.1)]
+         ("rigid", "rigid", 0.04, 0.08)]
 
 
 def run(blade, h, out_dt, duration, aero=True):
     case = steady_wind(wind_speed=11.0, rotor_speed_rpm=10.0, blade=BodyOptions(model=blade),
-                          duration=duration, output_dt=out_dt, h=h)
+                       duration=duration, output_dt=out_dt, h=h)
     model, coupling = build(case)
     t0 = time.perf_counter()
     df = model.run(duration, h=h, on_step=coupling if aero else None, output_dt=out_dt,

@@ -43,6 +43,7 @@ from turbines.errors import DefinitionError
 from turbines.registry import Registry
 from turbines.structure.bodies import BodyOptions
 from turbines.structure.drive import Drive
+from turbines.structure.simulation import is_step_multiple, output_steps
 from turbines.typed import Config, option
 
 #: aerodynamic load sources (couplings) by turbine kind; :mod:`loads.build` registers builders
@@ -156,8 +157,9 @@ class AeroConfig(Config):
 class OutputConfig(Config):
     """What is recorded."""
 
-    dt_s: float | None = option(0.1, gt=0.0, unit="s", doc="channel output interval; "
-                                "null: every step")
+    dt_s: float | None = option(None, gt=0.0, unit="s", doc="channel output interval, a "
+                                "whole multiple of the time step; null: 0.05 s rounded to "
+                                "whole steps")
     channels: tuple[str, ...] = option((), doc="channel names to keep; empty: all")
 
 
@@ -215,6 +217,7 @@ class RunConfig(Config):
         if self.time_step_s is not None and self.time_step_s > self.duration_s:
             raise DefinitionError("longer than duration_s", None, "time_step_s",
                                   self.time_step_s)
+        _check_output_interval(self, self.time_step_s)
 
 
 def default_time_step(config: RunConfig, kind: str) -> float:
@@ -226,10 +229,23 @@ def default_time_step(config: RunConfig, kind: str) -> float:
     return 0.02 if fine else 0.04
 
 
+def _check_output_interval(config: RunConfig, h: float | None, source: str | None = None):
+    """The output interval is a whole multiple of the step (uniform output times)."""
+    dt = config.outputs.dt_s
+    if h is not None and dt is not None and not is_step_multiple(dt, h):
+        k = output_steps(dt, h)
+        raise DefinitionError(f"must be a whole multiple of the time step {h:g} s (e.g. "
+                              f"{k * h:g} s); other intervals give unevenly spaced output "
+                              "times", source, "outputs.dt_s", dt)
+
+
 def check_for_turbine(config: RunConfig, kind: str, source: str | None = None) -> None:
     """Rules that depend on the turbine kind ('hawt' or 'vawt'); raises DefinitionError."""
     def bad(msg, field, value):
         raise DefinitionError(msg, source, field, value)
+    if config.procedure.kind == "simulate":
+        _check_output_interval(config, config.time_step_s or default_time_step(config, kind),
+                               source)
     allowed = [m for m in COUPLINGS if kind in COUPLINGS.get(m)]
     if config.aero.model not in allowed:
         bad(f"not available for a {kind.upper()}; choose one of {allowed}", "aero.model",

@@ -107,7 +107,7 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
     """The run configuration of a HAWT in steady (uniform or sheared, optionally yawed) wind
     at an imposed rotor speed [rpm] and fixed pitch [deg] with live BEM: a keyword shortcut
     to :class:`~loads.config.RunConfig` (``tower=None``: rigid tower; ``output_dt=None``:
-    every step). Run it with :func:`loads.build.simulate`."""
+    0.05 s rounded to whole steps). Run it with :func:`loads.build.simulate`."""
     return RunConfig(
         name="steady-wind", turbine=TurbineRef(turbine, variant),
         structure=StructureConfig(blade=blade, tower=tower or BodyOptions(model="rigid"),

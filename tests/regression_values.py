@@ -57,11 +57,12 @@ def iwt_modes() -> dict:
 
 
 def iwt_time_domain() -> dict:
-    """Means over 5-10 s of a cms-blade, cms-tower IWT at 11 m/s, 10 rpm, Oye inflow."""
+    """Means over 5-10 s of a cms-blade, cms-tower IWT at 11 m/s, 10 rpm, Oye inflow (every
+    step recorded, so the means do not depend on where the output grid falls)."""
     from loads.build import simulate
     from loads.hawt import steady_wind
     df = simulate(steady_wind(wind_speed=11.0, rotor_speed_rpm=10.0, duration=10.0,
-                                        h=0.02, output_dt=0.1))
+                                        h=0.02, output_dt=0.02))
     late = df[df["time"] >= 5.0 - 1e-9]
     return {f"iwt_td_{c}_mean": float(late[c].mean())
             for c in ("aeroPower", "rotorThrust", "tipDeflection_y_1")}

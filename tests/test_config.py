@@ -111,6 +111,6 @@ def test_python_and_yaml_build_the_same_object():
     from loads.hawt import steady_wind
     from turbines.structure.bodies import BodyOptions
     py = steady_wind(wind_speed=9.0, blade=BodyOptions(model="rigid"), tower=None, h=0.04,
-                     output_dt=0.1)
+                     output_dt=0.08)
     assert RunConfig.from_dict(yaml.safe_load(yaml.safe_dump(py.as_dict()))) == py
     assert py.structure.tower.model == "rigid" and py.aero.model == "bem"

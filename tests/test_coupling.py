@@ -31,7 +31,7 @@ def test_rigid_time_domain_matches_steady_bem(iwt, wind, rpm, pitch):
     df = simulate(steady_wind(wind_speed=wind, rotor_speed_rpm=rpm, pitch_deg=pitch,
                                         blade=BodyOptions(model="rigid"), tower=None,
                                         gravity=False, inflow="oye", duration=16.0,
-                                        output_dt=0.05))
+                                        output_dt=0.04))
     steady = solve(RotorGeometry.from_turbine(iwt), wind, rpm * np.pi / 30, np.radians(pitch))
     assert mean_last_revs(df, "aeroPower", rpm) == pytest.approx(steady.power, rel=0.01)
     assert mean_last_revs(df, "rotorThrust", rpm) == pytest.approx(steady.thrust, rel=0.01)
@@ -133,7 +133,7 @@ def test_skewed_wake_correction_in_the_time_domain_matches_the_steady_solver(iwt
 def test_quasi_steady_inflow_is_exact_at_steady_state(iwt):
     df = simulate(steady_wind(wind_speed=11.0, blade=BodyOptions(model="rigid"),
                                         tower=None, gravity=False, inflow="quasi-steady",
-                                        duration=10.0, output_dt=0.05))
+                                        duration=10.0, output_dt=0.04))
     steady = solve(RotorGeometry.from_turbine(iwt), 11.0, np.pi / 3, 0.0)
     assert mean_last_revs(df, "aeroPower", 10.0) == pytest.approx(steady.power, rel=1e-3)
 

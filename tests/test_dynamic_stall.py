@@ -54,7 +54,7 @@ def test_separation_lags_and_loops(rotor):
 
 def test_dynamic_stall_keeps_the_steady_mean():
     base = dict(wind_speed=11.0, blade=BodyOptions(model="rigid"), tower=None, gravity=False,
-                inflow="quasi-steady", duration=8.0, output_dt=0.05)
+                inflow="quasi-steady", duration=8.0, output_dt=0.04)
     a = simulate(steady_wind(**base))
     b = simulate(steady_wind(**base, dynamic_stall=True))
     def last(df):

@@ -51,3 +51,50 @@ def test_failed_write_leaves_the_old_file(tmp_path, monkeypatch):
         write_frame(pd.DataFrame({"a": [1]}), path)
     assert path.read_text() == "old"
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_result_files_get_the_users_umask(tmp_path):
+    """Atomic writes used to leave the temporary file's 0600: unreadable for colleagues."""
+    import os
+
+    from loads.results import atomic_write_bytes
+    old = os.umask(0o022)
+    try:
+        atomic_write_bytes(tmp_path / "a.bin", b"x")
+        assert (tmp_path / "a.bin").stat().st_mode & 0o777 == 0o644
+        os.umask(0o002)
+        atomic_write_bytes(tmp_path / "b.bin", b"x")
+        assert (tmp_path / "b.bin").stat().st_mode & 0o777 == 0o664
+    finally:
+        os.umask(old)
+
+
+def test_output_times_lie_on_a_uniform_grid():
+    """output_dt = 0.05 s at h = 0.02 s used to alternate 0.04 / 0.06 s spacings; records now
+    come every round(0.05 / 0.02) = 2 steps."""
+    from turbines import load_turbine
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.vawt import VawtModel, VawtOptions
+    m = VawtModel(load_turbine("xrotor"), VawtOptions(blade=BodyOptions(model="rigid"),
+                                                      gravity=False))
+    df = m.run(1.0, h=0.02, output_dt=0.05)
+    dt = np.diff(df["time"].to_numpy())
+    assert np.allclose(dt, 0.04, atol=1e-9) and df.attrs["output_dt_s"] == pytest.approx(0.04)
+
+
+def test_run_configuration_refuses_an_output_interval_off_the_step_grid(tmp_path):
+    import yaml
+
+    from loads.cases import load_cases
+    from loads.config import RunConfig
+    from turbines.errors import DefinitionError
+    with pytest.raises(DefinitionError, match="whole multiple") as exc:
+        RunConfig.from_dict({"time_step_s": 0.02, "outputs": {"dt_s": 0.05}})
+    assert exc.value.field == "outputs.dt_s"
+    # with the VAWT's default step (0.04 s for tabulated loads), checked when the turbine is known
+    case = tmp_path / "c.yaml"
+    case.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "tabulated"},
+                                    "outputs": {"dt_s": 0.1}}))
+    with pytest.raises(DefinitionError, match=r"0\.04 s") as exc:
+        load_cases(case)
+    assert exc.value.field == "outputs.dt_s" and str(case) in str(exc.value)

@@ -15,6 +15,18 @@ import exudyn as exu
 import pandas as pd
 
 
+def output_steps(output_dt: float, h: float) -> int:
+    """Steps per output record: the whole number of steps of ``h`` [s] nearest to
+    ``output_dt`` [s], at least 1."""
+    return max(1, round(output_dt / h))
+
+
+def is_step_multiple(output_dt: float, h: float) -> bool:
+    """``output_dt`` is a whole multiple of ``h`` (to 1e-9 relative)."""
+    k = round(output_dt / h)
+    return k >= 1 and abs(k * h - output_dt) <= 1e-9 * output_dt
+
+
 class SimulationModel:
     """Base of :class:`turbines.structure.hawt.TurbineModel` and
     :class:`turbines.structure.vawt.VawtModel`."""
@@ -26,6 +38,8 @@ class SimulationModel:
     #: the step being integrated [s] while ``run`` calls ``on_step`` (0 at the update after
     #: the last step): the hook sees the step's start state, at ``t - step_size``
     step_size: float = 0.0
+    #: the interval of the recorded channels [s] (a whole number of steps)
+    output_dt: float = 0.0
 
     def _init_records(self):
         self._records: list[dict] = []
@@ -76,12 +90,16 @@ class SimulationModel:
         ``on_step(model, t)`` is called once per step before it, with the state of the step's
         start and ``t`` its end time; ``extra_channels(model)`` returns a dict of further
         channels as ``(value, unit)`` pairs, recorded with the model's own. Channels are
-        recorded every ``output_dt`` [s] (default ``max(h, 0.05)``); ``progress(t, end)`` is
-        called at each record. Successive runs continue from the current state.
+        recorded on a uniform grid: every k-th step, k = round(``output_dt`` / h) >= 1
+        (default ``output_dt`` 0.05 s), so the interval is k h [s] (``df.attrs['output_dt_s']``;
+        an interval that is not a multiple of h would alternate between two spacings, which
+        spectra and rainflow counts downstream cannot take). ``progress(t, end)`` is called at
+        each record. Successive runs continue from the current state.
         """
         if not duration > 0 or not h > 0:
             raise ValueError(f"duration and h must be > 0 (got {duration}, {h})")
-        dt_out = output_dt or max(h, 0.05)
+        dt_out = output_steps(output_dt or 0.05, h) * h
+        self.output_dt = dt_out
         start = self.time
         end = start + duration
         self._next_out = start
@@ -94,8 +112,9 @@ class SimulationModel:
             self._before_step(t, h)
             if on_step is not None:
                 on_step(self, t)
-            if t >= self._next_out - 1e-9:
-                # the pre-step hook sees the state of the step's start, t - h
+            if t - h >= self._next_out - 1e-9 * dt_out:
+                # the pre-step hook sees the state of the step's start, t - h: record it when
+                # that time reaches the output grid start + n dt_out
                 self._records.append(self._record(extra_channels, t - h))
                 self._next_out += dt_out
                 if progress is not None:
@@ -133,5 +152,6 @@ class SimulationModel:
         """All records so far, units in ``df.attrs['units']``, ``df.attrs['status']``."""
         df = pd.DataFrame(self._records)
         df.attrs["units"] = {**self.channel_units(df.columns), **self._extra_units}
+        df.attrs["output_dt_s"] = self.output_dt
         df.attrs["status"] = self.status
         return df
