@@ -57,6 +57,8 @@ def expand(data: Mapping, source: str) -> list[dict]:
     """A base mapping with an optional ``sweep`` (dotted path -> list) -> one mapping per
     combination, named ``<name>_<tag>-<value>...``."""
     base = {k: v for k, v in data.items() if k != "sweep"}
+    if isinstance(base.get("turbine"), str):        # shorthand: turbine: NAME
+        base["turbine"] = {"name": base["turbine"]}
     sweep = data.get("sweep") or {}
     if not isinstance(sweep, Mapping):
         raise DefinitionError("expected a mapping of dotted field paths to lists", source,

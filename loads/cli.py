@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -26,13 +28,74 @@ from turbines.structure.modal import blade_modes, campbell, tower_modes, turbine
 from turbines.structure.vawt import rotor_mass_properties
 
 from .batch import run_batch
-from .build import torque_case
+from .build import check_table, torque_case
 from .cases import load_cases
 from .config import AeroConfig, DriveConfig, ProcedureConfig, RunConfig, TurbineRef, WindConfig
 from .plots import campbell_plot, power_curve_plot, speed_torque_plot, torque_azimuth_plot
 from .procedures import compare_cases
 from .results import atomic_write_bytes, write_frame
-from .runner import run_case
+from .runner import CHANNELS_FILE, SUMMARY_FILE, run_case
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line naming the option (exit 2), as every input error; defaults
+    shown in the help."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _number(kind, lo=None, lo_open=False, even=False):
+    """An argparse type: a finite number of ``kind`` (float or int) above ``lo``."""
+    def convert(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            what = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not np.isfinite(value):
+            raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+        if lo is not None and (value <= lo if lo_open else value < lo):
+            raise argparse.ArgumentTypeError(f"must be {'>' if lo_open else '>='} {lo:g}, "
+                                             f"got {text}")
+        if even and value % 2:
+            raise argparse.ArgumentTypeError(f"must be even, got {text}")
+        return value
+    return convert
+
+
+def _writable_dir(path, option: str) -> Path:
+    """An output folder, created and probed before any work (a long run must not fail at the
+    end for want of a place to write)."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise DefinitionError("is a file, not a folder", None, option, str(p))
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=p, prefix=".flexrotor-probe-"):
+            pass
+    except OSError as exc:
+        raise DefinitionError(f"cannot write there ({exc.strerror})", None, option,
+                              str(p)) from None
+    return p
+
+
+def _writable_file(path, option: str) -> Path:
+    """An output file whose folder exists or can be made and is writable."""
+    p = Path(path)
+    if p.is_dir():
+        raise DefinitionError("is a folder, not a file", None, option, str(p))
+    _writable_dir(p.parent if str(p.parent) else Path("."), option)
+    return p
+
+
+POSITIVE = _number(float, 0.0, lo_open=True)
+NONNEG = _number(float, 0.0)
+COUNT = _number(int, 1)
 
 
 def package_version() -> str:
@@ -48,7 +111,7 @@ def _info(args) -> int:
         print("\n".join(list_turbines()))
         return 0
     if not args.turbine:
-        raise SystemExit("flexrotor info: give a turbine name or path (or --list)")
+        raise DefinitionError("give a turbine name or path (or --list)", None, "turbine")
     defn = load_turbine(args.turbine, args.variant)
     summary = defn.summary()
     masses = None
@@ -73,8 +136,17 @@ def _info(args) -> int:
     return 0
 
 
+def _hawt(turbine, variant, command):
+    defn = load_turbine(turbine, variant)
+    if defn.kind != "hawt":
+        raise DefinitionError(f"flexrotor {command} is for horizontal-axis turbines; for a VAWT "
+                              "use flexrotor info (mass properties) or torque", None, "turbine",
+                              turbine)
+    return defn
+
+
 def _modal(args) -> int:
-    defn = load_turbine(args.turbine, args.variant)
+    defn = _hawt(args.turbine, args.variant, "modal")
     if args.component == "blade":
         opts = BodyOptions(model=args.blade_model, n_elements=args.elements, n_modes=args.modes)
         modes = blade_modes(defn.blade, opts, rpm=args.rpm, n_modes=args.n, layout=defn.layout)
@@ -102,7 +174,8 @@ def _turbine_options(args):
 
 
 def _campbell(args) -> int:
-    defn = load_turbine(args.turbine, args.variant)
+    defn = _hawt(args.turbine, args.variant, "campbell")
+    _writable_dir(args.out, "--out")
     rpm = np.arange(0.0, args.rpm_max + 1e-9, args.rpm_step)
     df = campbell(defn, rpm, _turbine_options(args), n_modes=args.n)
     out = Path(args.out)
@@ -113,18 +186,29 @@ def _campbell(args) -> int:
     return 0
 
 
-def _range(text: str, name: str):
-    """'3:25:1' -> [3, 4, ..., 25]; '11' -> [11]."""
+def _range(text: str, name: str, lo: float | None = None, hi: float | None = None,
+           unit: str = ""):
+    """'3:25:1' -> [3, 4, ..., 25]; '11' -> [11]; every value within [lo, hi]."""
+    def bad(msg):
+        raise DefinitionError(msg, None, name, text)
     try:
         parts = [float(p) for p in text.split(":")]
     except ValueError:
-        raise SystemExit(f"flexrotor: {name} must be START:STOP:STEP or a number, "
-                         f"got {text!r}") from None
-    if len(parts) == 1:
-        return np.array(parts)
-    if len(parts) != 3 or parts[2] <= 0 or parts[1] < parts[0]:
-        raise SystemExit(f"flexrotor: {name} must be START:STOP:STEP with STEP > 0, got {text!r}")
-    return np.arange(parts[0], parts[1] + 0.5 * parts[2], parts[2])
+        bad("expected START:STOP:STEP or a number")
+    if not all(np.isfinite(parts)):
+        bad("expected finite numbers")
+    if len(parts) == 2 or len(parts) > 3:
+        bad("expected START:STOP:STEP or a number")
+    if len(parts) == 3 and parts[2] <= 0:
+        bad("STEP must be > 0")
+    if len(parts) == 3 and parts[1] < parts[0]:
+        bad("STOP must be >= START")
+    values = np.array(parts) if len(parts) == 1 else \
+        np.arange(parts[0], parts[1] + 0.5 * parts[2], parts[2])
+    if (lo is not None and values.min() < lo - 1e-9) or (hi is not None and
+                                                          values.max() > hi + 1e-9):
+        bad(f"values must lie in {lo:g}..{hi:g} {unit}".rstrip())
+    return values
 
 
 def _steady_vawt(defn, args) -> int:
@@ -133,9 +217,7 @@ def _steady_vawt(defn, args) -> int:
     R = defn.max_radius_m
     area = sum(r.swept_area for r in rotors)
     points = []
-    for tsr in _range(args.tsr, "--tsr"):
-        if tsr <= 0:
-            raise SystemExit(f"flexrotor: --tsr values must be > 0, got {tsr}")
+    for tsr in _range(args.tsr, "--tsr", 0.1, 50.0):
         V = omega * R / tsr
         res = [dms(r, V, omega) for r in rotors]
         power = sum(r.power for r in res)
@@ -156,12 +238,35 @@ def _steady_vawt(defn, args) -> int:
     return 0
 
 
+#: options of ``flexrotor steady`` per turbine kind (the others are refused, not ignored)
+STEADY_OPTIONS = {"hawt": {"wind": "3:25:1", "high_induction": "buhl", "plot": None},
+                  "vawt": {"tsr": "2:10:0.25", "model": "dms"}}
+
+
+def _kind_options(args, table: dict, kind: str, command: str) -> None:
+    """Fill the defaults of ``kind``'s options; an option of the other kind is an error."""
+    for k, opts in table.items():
+        for name, default in opts.items():
+            if k != kind and getattr(args, name) is not None:
+                raise DefinitionError(f"applies to {k.upper()}s only (flexrotor {command} "
+                                      f"{args.turbine} is a {kind.upper()})", None,
+                                      "--" + name.replace("_", "-"), getattr(args, name))
+            if k == kind and getattr(args, name) is None:
+                setattr(args, name, default)
+
+
 def _steady(args) -> int:
     defn = load_turbine(args.turbine, args.variant)
+    _kind_options(args, STEADY_OPTIONS, defn.kind, "steady")
     if defn.kind == "vawt":
         return _steady_vawt(defn, args)
     opts = BEMOptions(high_induction=args.high_induction)
-    points, summary = operating_curve(defn, _range(args.wind, "--wind"), options=opts)
+    op = defn.operation
+    winds = _range(args.wind, "--wind", op.cut_in_wind_m_s, op.cut_out_wind_m_s,
+                   "m/s (the definition's cut-in to cut-out)")
+    if args.plot:
+        _writable_file(args.plot, "--plot")
+    points, summary = operating_curve(defn, winds, options=opts)
     if args.plot:
         power_curve_plot(points, args.plot, title=f"{defn.name} steady operating curve")
     if args.json:
@@ -190,17 +295,18 @@ def _vawt(turbine, variant):
 def _omega_law(defn, args):
     """Rotor speed [rad/s] per wind speed: --omega constant, or --tsr on the largest radius."""
     if args.tsr is not None:
-        if args.tsr <= 0:
-            raise SystemExit(f"flexrotor: --tsr must be > 0, got {args.tsr}")
+        if args.omega is not None:
+            raise DefinitionError("give --omega or --tsr, not both", None, "--tsr", args.tsr)
         return lambda w: args.tsr * w / defn.max_radius_m
-    if args.omega <= 0:
-        raise SystemExit(f"flexrotor: --omega must be > 0, got {args.omega}")
-    return lambda w: args.omega
+    omega = 0.83 if args.omega is None else args.omega
+    return lambda w: omega
 
 
 def _tables(args) -> int:
     defn = _vawt(args.turbine, args.variant)
-    tabs = streamtube_tables(defn, _range(args.wind, "--wind"), _omega_law(defn, args),
+    _writable_file(args.out, "--out")
+    tabs = streamtube_tables(defn, _range(args.wind, "--wind", 0.5, 80.0, "m/s"),
+                             _omega_law(defn, args),
                              n_azimuth=args.azimuth_points // 2)
     path = tabs.write(args.out)
     n = sum(len(t.arc) for t in tabs.groups.values())
@@ -216,6 +322,13 @@ def _torque(args) -> int:
     if args.table:
         tables = read_load_tables(args.table, args.table_convention)
     models = [m.strip() for m in args.blades.split(",") if m.strip()]
+    if not models:
+        raise DefinitionError("give at least one blade model: rigid, cms, beam", None,
+                              "--blades", args.blades)
+    if tables is not None:
+        check_table(tables, args.wind, args.omega, args.table, "--table")
+    if args.out:
+        _writable_dir(args.out, "--out")
     for m in models:
         if m not in ("rigid", "cms", "beam"):
             raise DefinitionError("unknown blade model; choose from rigid, cms, beam", None,
@@ -277,8 +390,13 @@ def _torque(args) -> int:
 def _run(args) -> int:
     cases = load_cases(args.case)
     if len(cases) != 1:
-        raise SystemExit(f"flexrotor run: {args.case} holds {len(cases)} cases (a sweep); use "
-                         "flexrotor batch")
+        raise DefinitionError(f"holds {len(cases)} cases (a sweep); use flexrotor batch",
+                              args.case)
+    out = _writable_dir(args.out, "--out")
+    earlier = [f for f in (CHANNELS_FILE, SUMMARY_FILE) if (out / f).exists()]
+    if earlier and not args.force:
+        raise DefinitionError(f"holds the results of an earlier run ({', '.join(earlier)}); "
+                              "use --force to overwrite them", None, "--out", str(out))
     s = run_case(cases[0], args.out, progress=not args.quiet)
     for w in s.get("warnings", []):
         print(f"flexrotor run: warning: {w}", file=sys.stderr)
@@ -289,6 +407,7 @@ def _run(args) -> int:
 
 def _batch(args) -> int:
     cases = load_cases(args.matrix)
+    _writable_dir(args.out, "--out")
     table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,
                       progress=None if args.quiet else
                       (lambda m: print(m, file=sys.stderr, flush=True)))
@@ -299,7 +418,13 @@ def _batch(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="flexrotor", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="flexrotor", description="Flexible-blade wind-turbine rotors on "
+                     "Exudyn: turbine definitions, modal analysis, steady aerodynamics, load "
+                     "tables, the D2.6 torque extraction, load cases and batches.",
+                     epilog="A TURBINE is a shipped name (flexrotor info --list) or a "
+                     "definition folder. Exit codes: 0 done; 1 a run failed at run time "
+                     "(diverged, interrupted, a failed batch case; what was computed is kept); "
+                     "2 an input error (one line naming the option, file or field).")
     parser.add_argument("--version", action="version",
                         version=f"flexrotor {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -312,52 +437,60 @@ def build_parser() -> argparse.ArgumentParser:
 
     modal = sub.add_parser("modal", help="modes of a blade (clamped) or tower (with rigid RNA)")
     modal.add_argument("turbine", help="shipped name or definition folder")
-    modal.add_argument("--component", choices=["blade", "tower", "turbine"], default="blade")
+    modal.add_argument("--component", choices=["blade", "tower", "turbine"], default="blade",
+                       help="a clamped blade, the tower with the rigid RNA, or the whole turbine")
     modal.add_argument("--variant", help="named variant, e.g. reduced-stiffness")
-    modal.add_argument("--blade-model", choices=list(BODY_MODELS.names()), default="cms")
+    modal.add_argument("--blade-model", choices=list(BODY_MODELS.names()), default="cms",
+                       help="blade body model")
     modal.add_argument("--tower-model", choices=["beam", "cms"], default="cms",
                        help="tower model (tower and turbine components)")
-    modal.add_argument("--rpm", type=float, default=0.0, help="rotor speed [rpm] (blade)")
-    modal.add_argument("--elements", type=int, help="beam elements (beam/ancf)")
-    modal.add_argument("--modes", type=int, help="normal modes of a cms body")
-    modal.add_argument("-n", type=int, default=8, help="number of modes to report")
+    modal.add_argument("--rpm", type=NONNEG, default=0.0, help="rotor speed [rpm] (blade)")
+    modal.add_argument("--elements", type=COUNT, help="beam elements (beam/ancf)")
+    modal.add_argument("--modes", type=COUNT, help="normal modes of a cms body")
+    modal.add_argument("-n", type=COUNT, default=8, help="number of modes to report")
     modal.add_argument("--json", action="store_true", help="print JSON")
     modal.set_defaults(func=_modal)
 
     steady = sub.add_parser("steady", help="steady operating curve from BEM (rigid rotor)")
     steady.add_argument("turbine", help="shipped name or definition folder")
-    steady.add_argument("--variant")
-    steady.add_argument("--wind", default="3:25:1", help="hub-height wind START:STOP:STEP [m/s]")
+    steady.add_argument("--variant", help="named variant of the definition")
+    steady.add_argument("--wind", help="HAWT: hub-height wind START:STOP:STEP or a number, "
+                                       "within cut-in..cut-out [m/s] (default 3:25:1)")
     steady.add_argument("--high-induction", choices=list(HIGH_INDUCTION.names()),
-                        default="buhl")
-    steady.add_argument("--tsr", default="2:10:0.25", help="VAWT: tip-speed ratios START:STOP:STEP")
-    steady.add_argument("--model", choices=list(STREAMTUBE_MODELS.names()), default="dms",
-                        help="VAWT streamtube model: double-multiple (Keinan's modified model is "
+                        help="HAWT: high-induction correction of the BEM (default buhl)")
+    steady.add_argument("--tsr", help="VAWT: tip-speed ratios START:STOP:STEP "
+                                      "(default 2:10:0.25)")
+    steady.add_argument("--model", choices=list(STREAMTUBE_MODELS.names()),
+                        help="VAWT: streamtube model (default dms; Keinan's modified model is "
                              "not available yet, docs/aero-vawt.md)")
-    steady.add_argument("--json", action="store_true")
-    steady.add_argument("--plot", help="PNG file for the power, thrust, pitch and speed curves")
+    steady.add_argument("--json", action="store_true", help="print JSON")
+    steady.add_argument("--plot", help="HAWT: PNG file for the power, thrust, pitch and speed "
+                                       "curves")
     steady.set_defaults(func=_steady)
 
     camp = sub.add_parser("campbell", help="whole-turbine Campbell diagram (CSV and PNG)")
     camp.add_argument("turbine", help="shipped name or definition folder")
-    camp.add_argument("--variant")
-    camp.add_argument("--rpm-max", type=float, default=12.0)
-    camp.add_argument("--rpm-step", type=float, default=1.0)
-    camp.add_argument("--blade-model", choices=["beam", "cms", "rigid"], default="cms")
-    camp.add_argument("--tower-model", choices=["beam", "cms"], default="cms")
-    camp.add_argument("-n", type=int, default=12, help="modes per speed")
+    camp.add_argument("--variant", help="named variant of the definition")
+    camp.add_argument("--rpm-max", type=POSITIVE, default=12.0, help="highest rotor speed [rpm]")
+    camp.add_argument("--rpm-step", type=POSITIVE, default=1.0, help="speed step [rpm]")
+    camp.add_argument("--blade-model", choices=["beam", "cms", "rigid"], default="cms",
+                      help="blade body model")
+    camp.add_argument("--tower-model", choices=["beam", "cms"], default="cms",
+                      help="tower body model")
+    camp.add_argument("-n", type=COUNT, default=12, help="modes per speed")
     camp.add_argument("--out", required=True, help="output folder")
     camp.set_defaults(func=_campbell)
 
     tab = sub.add_parser("tables", help="VAWT: azimuth x wind load tables from the streamtube "
                                         "model (CSV, aero/tables.py format)")
     tab.add_argument("turbine", help="shipped name or definition folder (kind: vawt)")
-    tab.add_argument("--variant")
+    tab.add_argument("--variant", help="named variant of the definition")
     tab.add_argument("--wind", default="4:25:1", help="wind speeds START:STOP:STEP [m/s]")
-    tab.add_argument("--omega", type=float, default=0.83, help="rotor speed [rad/s]")
-    tab.add_argument("--tsr", type=float, help="instead of --omega: tip-speed ratio on the "
-                                               "largest radius, omega = tsr V / R")
-    tab.add_argument("--azimuth-points", type=int, default=72, help="azimuths (even; 72 = 5 deg)")
+    tab.add_argument("--omega", type=POSITIVE, help="rotor speed [rad/s] (default 0.83)")
+    tab.add_argument("--tsr", type=POSITIVE, help="instead of --omega: tip-speed ratio on the "
+                                                  "largest radius, omega = tsr V / R")
+    tab.add_argument("--azimuth-points", type=_number(int, 4, even=True), default=72,
+                     help="azimuths per revolution (even, >= 4; 72 = 5 deg)")
     tab.add_argument("--out", required=True, help="CSV file to write")
     tab.set_defaults(func=_tables)
 
@@ -365,22 +498,23 @@ def build_parser() -> argparse.ArgumentParser:
                                        "constant-torque check, per blade model")
     tq.add_argument("turbine", help="shipped name or definition folder (kind: vawt)")
     tq.add_argument("--variant", help="named variant, e.g. stiff")
-    tq.add_argument("--wind", type=float, default=12.5, help="wind speed [m/s]")
-    tq.add_argument("--omega", type=float, default=0.83, help="rotor speed [rad/s]")
+    tq.add_argument("--wind", type=POSITIVE, default=12.5, help="wind speed [m/s]")
+    tq.add_argument("--omega", type=POSITIVE, default=0.83, help="rotor speed [rad/s]")
     tq.add_argument("--blades", default="rigid,cms", help="comma-separated: rigid, cms, beam")
-    tq.add_argument("--loads", choices=["tables", "streamtube"], default="tables")
+    tq.add_argument("--loads", choices=["tables", "streamtube"], default="tables",
+                    help="tabulated loads (validated) or live streamtube loads")
     tq.add_argument("--table", help="load-table CSV (default: generated from the streamtube "
                                     "model for this wind and speed)")
     tq.add_argument("--table-convention", choices=["flexrotor", "d26"], default="flexrotor",
                     help="azimuth convention of --table")
     tq.add_argument("--frame", choices=["deformed", "undeformed"], default="deformed",
                     help="frame the tabulated loads act in")
-    tq.add_argument("--h", type=float, default=None,
+    tq.add_argument("--h", type=POSITIVE, default=None,
                     help="time step [s] (default 0.04; 0.02 for beam blades or live loads)")
-    tq.add_argument("--max-revolutions", type=int, default=40,
+    tq.add_argument("--max-revolutions", type=COUNT, default=40,
                     help="limit of imposed revolutions while waiting for a periodic response")
     tq.add_argument("--out", help="folder for histories, torque-vs-azimuth CSV and PNG figures")
-    tq.add_argument("--json", action="store_true")
+    tq.add_argument("--json", action="store_true", help="print JSON")
     tq.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
     tq.set_defaults(func=_torque)
 
@@ -388,26 +522,35 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("case", help="case file")
     run.add_argument("--out", required=True, help="output folder (channels.parquet, summary.json)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--force", action="store_true",
+                     help="overwrite the results of an earlier run in --out")
     run.set_defaults(func=_run)
 
     bat = sub.add_parser("batch", help="run a case matrix on a local pool or a Dask cluster")
     bat.add_argument("matrix", help="case file with a sweep")
     bat.add_argument("--out", required=True, help="output folder: one sub-folder per case")
-    bat.add_argument("--workers", type=int, help="local processes (default: CPU count)")
+    bat.add_argument("--workers", type=COUNT, help="local processes (default: CPU count)")
     bat.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. "
                                          "tcp://host:8786")
-    bat.add_argument("--quiet", action="store_true")
+    bat.add_argument("--quiet", action="store_true", help="no per-case messages on stderr")
     bat.set_defaults(func=_batch)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Exit codes: 0 done; 1 a run failed at run time (diverged, interrupted, a failed case
+    in a batch; what was computed is kept); 2 an input error (one line on stderr naming the
+    option, file or field)."""
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except DefinitionError as exc:
         print(f"flexrotor: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:        # flexrotor info ... | head: the reader left, nothing lost
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -35,6 +35,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
 from aero.bem import BEMOptions
 from aero.coupling import INFLOW_MODELS
 from aero.vawt import STREAMTUBE_MODELS
@@ -270,6 +273,32 @@ def check_for_turbine(config: RunConfig, kind: str, source: str | None = None) -
                 config.wind.kind)
 
 
+def check_series(path, column: str, field: str, duration_s: float | None = None) -> None:
+    """A time series CSV (``time_s`` and ``column``): finite numbers, strictly increasing time,
+    covering ``duration_s`` [s] from t = 0 when given; raises DefinitionError naming the file
+    and the column."""
+    try:
+        df = pd.read_csv(path, comment="#")
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise DefinitionError(f"unreadable CSV: {exc}", str(path), field) from None
+    for c in ("time_s", column):
+        if c not in df.columns:
+            raise DefinitionError("missing required column", str(path), c)
+        v = pd.to_numeric(df[c], errors="coerce").to_numpy(float)
+        bad = np.flatnonzero(~np.isfinite(v))
+        if len(bad):
+            raise DefinitionError("expected finite numbers", str(path), f"{c}[{bad[0]}]",
+                                  df[c].iloc[bad[0]])
+    t = df["time_s"].to_numpy(float)
+    if len(t) < 2 or np.any(np.diff(t) <= 0):
+        k = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1 if len(t) >= 2 else 0
+        raise DefinitionError("time must increase strictly (at least two rows)", str(path),
+                              f"time_s[{k}]", float(t[k]) if len(t) else None)
+    if duration_s is not None and (t[0] > 1e-9 or t[-1] < duration_s - 1e-9):
+        raise DefinitionError(f"the series covers {t[0]:g}..{t[-1]:g} s; the run needs "
+                              f"0..{duration_s:g} s", str(path), "time_s")
+
+
 def resolve_paths(config: RunConfig, folder: Path, source: str | None = None) -> RunConfig:
     """Relative file paths (turbine folder, wind and pitch series, load table) made absolute
     against ``folder`` and checked to exist."""
@@ -284,11 +313,16 @@ def resolve_paths(config: RunConfig, folder: Path, source: str | None = None) ->
     except DefinitionError:
         turbine = resolve(folder / config.turbine.name)
     changes = {"turbine": config.turbine.replace(name=str(turbine.parent))}
+    simulate = config.procedure.kind == "simulate"
     if config.wind.file is not None:
         changes["wind"] = config.wind.replace(file=existing(config.wind.file, "wind.file"))
+        check_series(changes["wind"].file, "speed_m_s", "wind.file",
+                     config.duration_s if simulate else None)
     if config.drive.pitch_file is not None:
         changes["drive"] = config.drive.replace(
             pitch_file=existing(config.drive.pitch_file, "drive.pitch_file"))
+        check_series(changes["drive"].pitch_file, "pitch_deg", "drive.pitch_file",
+                     config.duration_s if simulate else None)
     if config.aero.table is not None:
         changes["aero"] = config.aero.replace(table=existing(config.aero.table, "aero.table"))
     return config.replace(**changes)

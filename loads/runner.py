@@ -18,7 +18,7 @@ from aero.tables import read_load_tables
 from turbines import load_turbine
 from turbines.errors import DefinitionError
 
-from .build import build, torque_case
+from .build import build, check_table, torque_case
 from .config import RunConfig, default_time_step
 from .hawt import stall_warnings
 from .post import statistics
@@ -122,6 +122,9 @@ def _run_procedure(case: RunConfig, progress: bool):
     tables = None
     if case.aero.model == "tabulated" and case.aero.table is not None:
         tables = read_load_tables(case.aero.table, case.aero.table_convention)
+        defn = load_turbine(case.turbine.name, case.turbine.variant)
+        check_table(tables, case.wind.speed_m_s, case.drive.speed(defn.rotor_speed_rpm),
+                    case.aero.table)
     say = (lambda m: print(m, file=sys.stderr, flush=True)) if progress else None
     blade = case.structure.blade.model
     if case.procedure.kind == "imposed-rotation-torque":

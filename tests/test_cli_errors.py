@@ -1,0 +1,173 @@
+"""Ordinary mistakes get one line on stderr naming the option or field, exit code 2, and no
+traceback (issue 19). Each row here failed on the code before: with a traceback, a wrong exit
+code, or a silently wrong number."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+from conftest import REPO
+
+from loads.cli import main
+from turbines.errors import DefinitionError
+
+
+def _run(argv, capsys):
+    try:
+        rc = main(argv)
+    except SystemExit as exc:          # argparse's usage errors
+        rc = exc.code
+    err = capsys.readouterr().err.strip()
+    return rc, err
+
+
+@pytest.fixture
+def sweep(tmp_path):
+    p = tmp_path / "m.yaml"
+    p.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "none"},
+                                 "duration_s": 1.0, "sweep": {"wind.speed_m_s": [8.0, 9.0]}}))
+    return p
+
+
+@pytest.mark.parametrize("argv, names", [
+    (["steady", "iwt-7.5-164", "--wind=-5:5:1"], ["--wind", "3..25"]),        # ValueError
+    (["steady", "iwt-7.5-164", "--wind", "100:101:1"], ["--wind", "3..25"]),  # scipy's brentq
+    (["steady", "iwt-7.5-164", "--wind", "0:2:1"], ["--wind"]),               # Cp -1.2e37, rc 0
+    (["steady", "iwt-7.5-164", "--wind", "25:3:1"], ["--wind", "STOP must be >= START"]),
+    (["steady", "iwt-7.5-164", "--wind", "3:25"], ["--wind", "START:STOP:STEP"]),
+    (["torque", "xrotor", "--wind", "-3"], ["--wind", "> 0"]),
+    (["torque", "xrotor", "--omega", "0"], ["--omega", "> 0"]),
+    (["torque", "xrotor", "--h", "0"], ["--h", "> 0"]),
+    (["torque", "xrotor", "--omega", "nan"], ["--omega", "finite"]),
+    (["torque", "xrotor", "--blades", ""], ["--blades"]),                      # KeyError
+    (["torque", "xrotor", "--blades", "fem"], ["--blades", "fem"]),
+    (["torque", "xrotor", "--max-revolutions", "0"], ["--max-revolutions", ">= 1"]),
+    (["tables", "xrotor", "--azimuth-points", "0", "--out", "t.csv"], ["--azimuth-points"]),
+    (["tables", "xrotor", "--azimuth-points", "71", "--out", "t.csv"], ["--azimuth-points",
+                                                                        "even"]),
+    (["tables", "xrotor", "--wind", "0:5:1", "--out", "t.csv"], ["--wind"]),
+    (["modal", "xrotor"], ["turbine", "horizontal-axis"]),                    # AttributeError
+    (["campbell", "xrotor", "--out", "c"], ["turbine", "horizontal-axis"]),   # AttributeError
+    (["campbell", "iwt-7.5-164", "--rpm-step", "0", "--out", "c"], ["--rpm-step"]),
+    (["modal", "iwt-7.5-164", "-n", "0"], ["-n"]),
+    (["info"], ["turbine"]),                                                  # exit 1 before
+    (["steady", "no-such-turbine"], ["no-such-turbine"]),
+])
+def test_bad_option_is_one_line_with_exit_2(argv, names, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc, err = _run(argv, capsys)
+    assert rc == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert err.startswith("flexrotor") and "error:" in err
+    for n in names:
+        assert n in err, (n, err)
+
+
+def test_batch_workers_and_run_of_a_sweep(sweep, tmp_path, capsys):
+    rc, err = _run(["batch", str(sweep), "--out", str(tmp_path / "o"), "--workers", "0"], capsys)
+    assert rc == 2 and "--workers" in err and len(err.splitlines()) == 1
+    rc, err = _run(["run", str(sweep), "--out", str(tmp_path / "o")], capsys)
+    assert rc == 2 and str(sweep) in err and "flexrotor batch" in err
+
+
+def test_a_table_for_another_speed_or_wind_is_refused(tmp_path, capsys):
+    """A table made for 0.83 rad/s at 12.5 m/s used to be applied at 0.7 rad/s (loads scale
+    with the speed squared) or at 20 m/s (the cause buried in 40 lines)."""
+    from aero.tables import streamtube_tables
+    from turbines import load_turbine
+    path = streamtube_tables(load_turbine("xrotor"), [10.0, 12.5], 0.83,
+                             n_slices=8, n_azimuth=8).write(tmp_path / "t.csv")
+    rc, err = _run(["torque", "xrotor", "--table", str(path), "--omega", "0.7",
+                    "--blades", "rigid"], capsys)
+    assert rc == 2 and "--table" in err and "0.83" in err and "0.7" in err, err
+    rc, err = _run(["torque", "xrotor", "--table", str(path), "--wind", "20",
+                    "--blades", "rigid"], capsys)
+    assert rc == 2 and "10..12.5 m/s" in err and len(err.splitlines()) == 1, err
+
+
+@pytest.mark.parametrize("rows, field", [
+    ("time_s,speed_m_s\n0,10\n1,nan\n2,10\n", "speed_m_s[1]"),       # NaN (diverged at t = 0)
+    ("time_s,speed_m_s\n0,10\n2,11\n1,10\n", "time_s[2]"),           # non-monotonic (ran)
+    ("time_s,speed_m_s\n0,10\n0.5,11\n", "time_s"),                  # shorter than the run
+])
+def test_wind_files_are_checked_before_the_run(tmp_path, rows, field):
+    from loads.cases import load_cases
+    (tmp_path / "w.csv").write_text(rows)
+    case = tmp_path / "c.yaml"
+    case.write_text(yaml.safe_dump({"turbine": "iwt-7.5-164", "duration_s": 1.0,
+                                    "wind": {"kind": "file", "file": "w.csv"},
+                                    "aero": {"model": "bem"}}))
+    with pytest.raises(DefinitionError) as exc:
+        load_cases(case)
+    assert exc.value.field == field and "w.csv" in str(exc.value)
+
+
+def test_sweep_variants_are_checked_before_the_batch(tmp_path):
+    from loads.cases import load_cases
+    case = tmp_path / "c.yaml"
+    case.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "none"},
+                                    "sweep": {"turbine.variant": ["stiff", "stif"]}}))
+    with pytest.raises(DefinitionError, match="stif"):
+        load_cases(case)
+
+
+def test_info_into_a_closed_pipe_is_quiet():
+    """`flexrotor info ... | head -1` ended in a BrokenPipeError traceback."""
+    code = (f"import sys; sys.argv = ['flexrotor', 'info', 'iwt-7.5-164']; "
+            f"sys.path.insert(0, {str(REPO)!r}); from loads.cli import main; "
+            f"sys.exit(main())")
+    p = subprocess.run(f"{sys.executable} -c \"{code}\" | head -1", shell=True,
+                       capture_output=True, text=True, cwd=REPO)
+    assert p.stdout.strip() and "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr
+
+
+def test_every_option_has_help_and_the_help_reads_as_a_manual(capsys):
+    import argparse
+
+    from loads.cli import build_parser
+    parser = build_parser()
+    missing = []
+    subs = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, sp in subs.choices.items():
+        assert sp.description or subs._choices_actions, name
+        for action in sp._actions:
+            if not isinstance(action, argparse._HelpAction) and not action.help:
+                missing.append(f"{name} {action.option_strings or action.dest}")
+    assert missing == []
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = capsys.readouterr().out
+    assert "``" not in text and "Exit codes" in text
+    with pytest.raises(SystemExit):
+        main(["torque", "--help"])
+    assert "(default: 0.83)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["steady", "xrotor", "--wind", "3:10:1"], "--wind"),        # HAWT option on a VAWT
+    (["steady", "xrotor", "--plot", "p.png"], "--plot"),
+    (["steady", "iwt-7.5-164", "--tsr", "4:8:1"], "--tsr"),      # VAWT option on a HAWT
+    (["tables", "xrotor", "--tsr", "4", "--omega", "0.7", "--out", "t.csv"], "--tsr"),
+])
+def test_options_of_the_other_turbine_kind_are_refused(argv, option, capsys, tmp_path,
+                                                       monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc, err = _run(argv, capsys)
+    assert rc == 2 and option in err and len(err.splitlines()) == 1, err
+
+
+def test_outputs_are_checked_first_and_never_overwritten_silently(tmp_path, capsys):
+    case = tmp_path / "c.yaml"
+    case.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "none"},
+                                    "duration_s": 0.2, "time_step_s": 0.04}))
+    (tmp_path / "afile").write_text("x")
+    rc, err = _run(["run", str(case), "--out", str(tmp_path / "afile" / "sub")], capsys)
+    assert rc == 2 and "--out" in err, err                      # under a file: traceback before
+    rc, err = _run(["steady", "iwt-7.5-164", "--wind", "8", "--plot",
+                    str(tmp_path / "afile" / "p.png")], capsys)
+    assert rc == 2 and "--plot" in err, err                     # no table at all before
+    out = tmp_path / "out"
+    assert _run(["run", str(case), "--out", str(out), "--quiet"], capsys)[0] == 0
+    rc, err = _run(["run", str(case), "--out", str(out), "--quiet"], capsys)
+    assert rc == 2 and "--force" in err, err                    # overwrote silently before
+    assert _run(["run", str(case), "--out", str(out), "--quiet", "--force"], capsys)[0] == 0
