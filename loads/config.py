@@ -164,6 +164,13 @@ class OutputConfig(Config):
                                 "whole multiple of the time step; null: 0.05 s rounded to "
                                 "whole steps")
     channels: tuple[str, ...] = option((), doc="channel names to keep; empty: all")
+    stats_from_s: float | None = option(None, ge=0.0, unit="s",
+                                        doc="start of the statistics window; default: after "
+                                            "the speed ramp and a settling time, over whole "
+                                            "revolutions (loads.runner.stats_window)")
+    settle_s: float | None = option(None, ge=0.0, unit="s",
+                                    doc="settling time after the ramp left out of the "
+                                        "statistics; default two rotor revolutions")
 
 
 @dataclass(frozen=True)

@@ -48,9 +48,13 @@ def power_curve(table: pd.DataFrame, power: str = "aeroPower_mean",
     return out.reset_index(drop=True)
 
 
-def statistics(df: pd.DataFrame) -> dict:
-    """Mean, std, min, max per numeric channel, with its unit."""
+def statistics(df: pd.DataFrame, window: tuple[float, float] | None = None) -> dict:
+    """Mean, std, min, max per numeric channel, with its unit, over the records with time in
+    ``window`` = (start, end) [s] (all records when None)."""
     units = df.attrs.get("units", {})
+    if window is not None and len(df):
+        t = df["time"].to_numpy(float)
+        df = df[(t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)]
     out = {}
     for c in df.columns:
         if c == "time" or not pd.api.types.is_numeric_dtype(df[c]):

@@ -5,11 +5,13 @@ run that diverges or is interrupted keeps what it computed and says why it stopp
 from __future__ import annotations
 
 import io
+import itertools
 import json
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -78,6 +80,58 @@ def read_channels(path) -> pd.DataFrame:
     return df
 
 
+def stats_window(case: RunConfig, df: pd.DataFrame, rotor_rpm: float) -> tuple:
+    """The statistics window of a simulated case: (start, end [s], note). By default it starts
+    after the speed ramp and ``outputs.settle_s`` (two revolutions) and spans the whole
+    revolutions that fit before the end, counted back from the end (a partial revolution
+    biases the mean of a periodic signal); ``outputs.stats_from_s`` sets the start. Without a
+    whole revolution after the transient the whole run is used and the note says so."""
+    end = float(df["time"].iloc[-1]) if len(df) else 0.0
+    o = case.outputs
+    if o.stats_from_s is not None:
+        return min(o.stats_from_s, end), end, "from outputs.stats_from_s"
+    omega = case.drive.omega(rotor_rpm)
+    T = 2 * np.pi / omega if omega > 0 else None
+    ramp = case.drive.ramp_s if case.drive.mode == "imposed" else 0.0
+    settle = o.settle_s if o.settle_s is not None else (2 * T if T else 0.0)
+    start = ramp + settle
+    if T is None:
+        return (start, end, "after the settling time") if start < end else \
+            (0.0, end, "the whole run (shorter than the settling time)")
+    n = int(np.floor((end - start) / T + 1e-9))
+    if n < 1:
+        return 0.0, end, ("the whole run: no whole revolution after the ramp and settling "
+                          f"({start:g} s); set outputs.stats_from_s or run longer")
+    return end - n * T, end, f"{n} whole revolutions after the ramp and settling"
+
+
+#: revolution means of the power that differ by more than this (relative) make a response
+#: count as not periodic
+PERIODIC_TOL = 0.01
+
+
+def periodicity_warning(df: pd.DataFrame, window, omega: float) -> list[str]:
+    """A warning when the revolution means of the power within ``window`` differ by more than
+    :data:`PERIODIC_TOL` of their mean: the window's mean is then not a steady value."""
+    ch = next((c for c in ("rotorPower", "aeroPower") if c in df), None)
+    if ch is None or omega <= 0:
+        return []
+    T = 2 * np.pi / omega
+    t = df["time"].to_numpy(float)
+    edges = np.arange(window[0], window[1] + 1e-9, T)
+    means = [df.loc[(t >= a - 1e-9) & (t < b - 1e-9), ch].mean()
+             for a, b in itertools.pairwise(edges)]
+    if len(means) < 2:
+        return []
+    ref = abs(np.mean(means))
+    spread = (max(means) - min(means)) / ref if ref > 0 else 0.0
+    if spread > PERIODIC_TOL:
+        return [f"the response is not periodic: {ch} revolution means vary by "
+                f"{100 * spread:.1f} % over the statistics window; its mean is not a steady "
+                "value (run longer, or use the imposed-rotation-torque procedure)"]
+    return []
+
+
 def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
     """Run ``case`` and write ``channels.parquet`` and ``summary.json`` into ``out_dir``;
     returns the summary. Requested channels are checked against the model's before the run."""
@@ -106,14 +160,26 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
                        progress=bar, extra_channels=extra)
         status = df.attrs["status"]
         warnings = stall_warnings(df, h)
+        rpm = defn.rotor_speed_rpm if defn.kind == "vawt" else \
+            defn.operation.rated_rotor_speed_rpm
+        t0, t1, note = stats_window(case, df, rpm)
+        if note.startswith("the whole run"):
+            warnings.append(f"statistics over {note}")
+        elif case.drive.mode == "imposed":
+            warnings += periodicity_warning(df, (t0, t1), case.drive.omega(rpm))
+        window = {"start_s": t0, "end_s": t1, "note": note}
         df = _select(df, case.outputs.channels)
     else:
         df, status, procedure = _run_procedure(case, progress)
         warnings = []
+        window = None
     write_channels(df, out / CHANNELS_FILE, {"case": case.name})
     summary.update({"status": status, "wall_time_s": time.perf_counter() - t0,
                     "simulated_s": float(df["time"].iloc[-1]) if len(df) else 0.0,
-                    "warnings": warnings, "channels": statistics(df), "procedure": procedure})
+                    "warnings": warnings, "statistics_window": window,
+                    "channels": statistics(df, (window["start_s"], window["end_s"])
+                                           if window else None),
+                    "procedure": procedure})
     atomic_write_bytes(out / SUMMARY_FILE, json.dumps(summary, indent=2, default=str).encode())
     return summary
 

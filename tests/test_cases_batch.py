@@ -283,3 +283,31 @@ def test_hawt_case_file_switches_dynamic_stall_on(tmp_path):
         assert (coupling.aero.stall is not None) == ds
     case = load_cases(_write(tmp_path, {**base, "aero": {"model": "bem"}}))[0]
     assert case.aero.dynamic_stall is False
+
+
+@pytest.mark.slow
+def test_readme_sweep_means_are_those_of_the_periodic_part(tmp_path):
+    """The README's X-Rotor sweep: the batch means used to include the 10 s start-up ramp
+    (-0.19 MW for the rigid rotor at 8 m/s). They now come from whole revolutions after the
+    ramp and two settling revolutions: for a periodic response (rigid blades) they equal the
+    mean over the last two whole revolutions within 0.5 %; the flexible blades' lightly damped
+    edge mode near 4P still beats after 60 s, and those runs say so in a warning instead of
+    printing an unsteady mean as if it were steady."""
+    from loads.batch import run_batch
+    from loads.runner import read_channels
+    src = Path(__file__).resolve().parents[1] / "docs" / "examples" / "cases" / "xrotor_sweep.yaml"
+    cases = load_cases(src)
+    table = run_batch(cases, tmp_path, workers=2)
+    assert (table["status"] == "completed").all()
+    T = 2 * np.pi / 0.83
+    for case, row in zip(cases, table.to_dict("records")):
+        df = read_channels(tmp_path / case.name / "channels.parquet")
+        last = df.loc[df["time"] >= df["time"].iloc[-1] - 2 * T - 1e-9, "rotorPower"].mean()
+        s = json.loads((tmp_path / case.name / "summary.json").read_text())
+        assert s["statistics_window"]["start_s"] > 10.0 + 2 * T - 1e-6
+        unsteady = any("not periodic" in w for w in s["warnings"])
+        if case.structure.blade.model == "rigid":
+            assert not unsteady and row["rotorPower_mean"] == pytest.approx(last, rel=0.005)
+            assert abs(df["rotorPower"].mean() / last - 1) > 0.02      # the ramp biased it
+        elif row["rotorPower_mean"] != pytest.approx(last, rel=0.005):
+            assert unsteady, case.name
