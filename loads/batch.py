@@ -9,13 +9,17 @@ the main channels and the procedure results) is written as ``batch.csv`` and
 """
 from __future__ import annotations
 
+import importlib.util
 import io
 import json
+import re
 import traceback
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import pandas as pd
+
+from turbines.errors import DefinitionError
 
 from .config import RunConfig
 from .results import atomic_write_bytes
@@ -52,10 +56,30 @@ def finished(out_dir, name: str) -> dict | None:
     return s if s.get("status") == "completed" else None
 
 
+#: a Dask scheduler address: [protocol://]host:port
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ucx|ws|wss)://)?[A-Za-z0-9_.\-\[\]:]*[A-Za-z0-9_.\-\]]:\d+$")
+
+
+def check_scheduler(address: str, option: str = "--scheduler") -> None:
+    """The address has the form [tcp://]host:port and the Dask extra is installed; raises
+    DefinitionError naming ``option``."""
+    if not _ADDRESS.match(address):
+        raise DefinitionError("expected a Dask scheduler address [tcp://]HOST:PORT", None,
+                              option, address)
+    if importlib.util.find_spec("distributed") is None:
+        raise DefinitionError("needs Dask distributed: pip install 'flexrotor[dask]'", None,
+                              option, address)
+
+
 def run_batch(cases: list[RunConfig], out_dir, workers: int | None = None,
-              scheduler: str | None = None, progress=None) -> pd.DataFrame:
+              scheduler: str | None = None, progress=None,
+              connect_timeout_s: float = 10.0) -> pd.DataFrame:
     """Run ``cases`` (skipping completed ones) locally on ``workers`` processes, or on the Dask
-    scheduler at ``scheduler`` (e.g. ``tcp://10.0.0.5:8786``). Returns the batch table."""
+    scheduler at ``scheduler`` (e.g. ``tcp://10.0.0.5:8786``; a scheduler that does not
+    answer within ``connect_timeout_s`` [s] is a DefinitionError naming it). Returns the batch
+    table."""
+    if scheduler:
+        check_scheduler(scheduler)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda msg: None)
@@ -70,8 +94,14 @@ def run_batch(cases: list[RunConfig], out_dir, workers: int | None = None,
     if todo:
         args = [(c.as_dict(), str(out)) for c in todo]
         if scheduler:
-            from distributed import Client
-            with Client(scheduler) as client:
+            from distributed import Client  # the optional dask extra (checked above)
+            try:
+                client = Client(scheduler, timeout=f"{connect_timeout_s}s")
+            except (OSError, TimeoutError) as exc:
+                raise DefinitionError(f"no Dask scheduler answered within "
+                                      f"{connect_timeout_s:g} s ({type(exc).__name__})", None,
+                                      "--scheduler", scheduler) from None
+            with client:
                 futures = [client.submit(_run_one, *a, pure=False, key=f"flexrotor-{c.name}")
                            for a, c in zip(args, todo)]
                 for c, f in zip(todo, futures):

@@ -171,3 +171,36 @@ def test_outputs_are_checked_first_and_never_overwritten_silently(tmp_path, caps
     rc, err = _run(["run", str(case), "--out", str(out), "--quiet"], capsys)
     assert rc == 2 and "--force" in err, err                    # overwrote silently before
     assert _run(["run", str(case), "--out", str(out), "--quiet", "--force"], capsys)[0] == 0
+
+
+@pytest.mark.parametrize("address, words", [
+    ("host:abc", ["--scheduler", "HOST:PORT"]),                  # a traceback deep in Dask
+    ("tcp://", ["--scheduler", "HOST:PORT"]),
+])
+def test_scheduler_addresses_are_checked(sweep, tmp_path, capsys, address, words):
+    rc, err = _run(["batch", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", address],
+                   capsys)
+    assert rc == 2 and len(err.splitlines()) == 1, err
+    for w in words:
+        assert w in err
+
+
+def test_scheduler_without_the_dask_extra(sweep, tmp_path, capsys, monkeypatch):
+    import importlib.util
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "distributed" else real(name, *a))
+    rc, err = _run(["batch", str(sweep), "--out", str(tmp_path / "o"), "--scheduler",
+                    "tcp://127.0.0.1:8786"], capsys)
+    assert rc == 2 and "flexrotor[dask]" in err, err       # ModuleNotFoundError before
+
+
+def test_an_unreachable_scheduler_is_one_line(sweep, tmp_path):
+    """An address where no scheduler listens: 30 s, then an OSError traceback before."""
+    pytest.importorskip("distributed")
+    from loads.batch import run_batch
+    from loads.cases import load_cases
+    with pytest.raises(DefinitionError, match="no Dask scheduler answered") as exc:
+        run_batch(load_cases(sweep), tmp_path / "o", scheduler="tcp://127.0.0.1:9",
+                  connect_timeout_s=2.0)
+    assert exc.value.field == "--scheduler"
