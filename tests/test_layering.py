@@ -115,22 +115,25 @@ def test_no_module_over_600_lines():
     assert long == {}
 
 
-def test_aero_never_imports_exudyn():
-    code = ("import sys, aero.bem, aero.coupling, aero.operating, aero.polars, aero.vawt, "
-            "aero.tables; print('exudyn' in sys.modules)")
+def _loads_exudyn(*modules) -> bool:
+    """Whether importing ``modules`` in a fresh interpreter loads Exudyn."""
+    code = f"import sys, {', '.join(modules)}; print('exudyn' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, cwd=REPO).stdout.strip()
-    assert out == "False"
+    return out == "True"
+
+
+def test_aero_never_imports_exudyn():
+    assert not _loads_exudyn("aero.bem", "aero.coupling", "aero.operating", "aero.polars",
+                             "aero.vawt", "aero.tables")
 
 
 def test_pure_structure_modules_load_without_exudyn():
     """The beam FE, the Craig-Bampton reduction and the mass properties are testable without
     Exudyn."""
-    code = ("import sys, turbines.structure.beamfe, turbines.structure.reduction, "
-            "turbines.structure.mass; print('exudyn' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, cwd=REPO).stdout.strip()
-    assert out == "False"
+    assert not _loads_exudyn("turbines.structure.beamfe", "turbines.structure.reduction",
+                             "turbines.structure.mass")
+    assert _loads_exudyn("turbines.structure.bodies")         # the check can fail
 
 
 def test_version_from_the_package_metadata():

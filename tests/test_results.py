@@ -98,3 +98,14 @@ def test_run_configuration_refuses_an_output_interval_off_the_step_grid(tmp_path
     with pytest.raises(DefinitionError, match=r"0\.04 s") as exc:
         load_cases(case)
     assert exc.value.field == "outputs.dt_s" and str(case) in str(exc.value)
+
+
+def test_progress_reaches_the_end():
+    """The run's progress callback stopped at the last in-loop record (95 % on screen)."""
+    from turbines import load_turbine
+    from turbines.structure.vawt import VawtModel, VawtOptions
+    m = VawtModel(load_turbine("xrotor"), VawtOptions(blade=BodyOptions(model="rigid"),
+                                                      gravity=False))
+    seen = []
+    m.run(0.4, h=0.02, output_dt=0.1, progress=lambda t, end: seen.append(t / end))
+    assert seen[-1] == pytest.approx(1.0) and seen[0] < 0.5

@@ -131,6 +131,8 @@ class SimulationModel:
             if on_step is not None:       # loads for the final state, then record it
                 on_step(self, self.time)
             self._records.append(self._record(extra_channels))
+            if progress is not None:      # the end: a progress display reaches 100 %
+                progress(end, end)
         except exu.SolverError as exc:  # pragma: no cover - exercised by the runner tests
             self.status = f"diverged at t = {self.time:.3f} s: {exc}"
         except KeyboardInterrupt:  # pragma: no cover
