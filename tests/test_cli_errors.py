@@ -204,3 +204,30 @@ def test_an_unreachable_scheduler_is_one_line(sweep, tmp_path):
         run_batch(load_cases(sweep), tmp_path / "o", scheduler="tcp://127.0.0.1:9",
                   connect_timeout_s=2.0)
     assert exc.value.field == "--scheduler"
+
+
+def test_ctrl_c_during_run_keeps_what_was_computed(tmp_path):
+    """SIGINT during `flexrotor run` used to end in an Exudyn error with nothing written; the
+    run now stops at the step, writes the channels and `interrupted at t = ...`, exit 1."""
+    import json
+    import signal
+    import time
+    case = tmp_path / "c.yaml"
+    case.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "none"},
+                                    "structure": {"blade": {"model": "rigid"}},
+                                    "duration_s": 600.0, "time_step_s": 0.04}))
+    out = tmp_path / "out"
+    p = subprocess.Popen([sys.executable, "-m", "loads.cli", "run", str(case), "--out",
+                          str(out)], cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.PIPE,
+                         text=True)
+    seen, t0 = "", time.time()
+    while "5.0 %" not in seen and time.time() - t0 < 120 and p.poll() is None:
+        seen += p.stderr.read(1)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=120)
+    assert p.returncode == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"].startswith("interrupted at t = ")
+    import pandas as pd
+    df = pd.read_parquet(out / "channels.parquet")
+    assert 0 < df["time"].iloc[-1] < 600.0

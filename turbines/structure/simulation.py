@@ -108,17 +108,25 @@ class SimulationModel:
         self._before_run()
         self.step_size = h
 
+        interrupted = []
+
         def prestep(mbs, t):
-            self._before_step(t, h)
-            if on_step is not None:
-                on_step(self, t)
-            if t - h >= self._next_out - 1e-9 * dt_out:
-                # the pre-step hook sees the state of the step's start, t - h: record it when
-                # that time reaches the output grid start + n dt_out
-                self._records.append(self._record(extra_channels, t - h))
-                self._next_out += dt_out
-                if progress is not None:
-                    progress(t, end)
+            try:
+                self._before_step(t, h)
+                if on_step is not None:
+                    on_step(self, t)
+                if t - h >= self._next_out - 1e-9 * dt_out:
+                    # the pre-step hook sees the state of the step's start, t - h: record it
+                    # when that time reaches the output grid start + n dt_out
+                    self._records.append(self._record(extra_channels, t - h))
+                    self._next_out += dt_out
+                    if progress is not None:
+                        progress(t, end)
+            except KeyboardInterrupt:
+                # Ctrl-C arrives here (Python runs only in this hook during the solve); Exudyn
+                # would turn the exception into an error of its own: stop the solve instead
+                interrupted.append(t - h)
+                return False
             return True
         self.mbs.SetPreStepUserFunction(prestep)
         self.status = "completed"
@@ -128,6 +136,9 @@ class SimulationModel:
         try:
             exu.SolveDynamic(self.mbs, self.settings(h, end, start), updateInitialValues=True)
             self.step_size = 0.0
+            if interrupted:
+                self.status = f"interrupted at t = {interrupted[0]:.3f} s"
+                return self.results()
             if on_step is not None:       # loads for the final state, then record it
                 on_step(self, self.time)
             self._records.append(self._record(extra_channels))
