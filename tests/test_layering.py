@@ -141,3 +141,19 @@ def test_version_from_the_package_metadata():
     out = subprocess.run([sys.executable, "-m", "loads.cli", "--version"], capture_output=True,
                          text=True, cwd=REPO)
     assert out.returncode == 0 and out.stdout.strip() == f"flexrotor {version('flexrotor')}"
+
+
+def test_packaging_includes_every_sub_package():
+    """A non-editable install (the README's main job) ships every package folder: the
+    sub-packages are matched by the find-include patterns of pyproject.toml."""
+    import fnmatch
+
+    import pytest
+    tomllib = pytest.importorskip("tomllib")          # Python >= 3.11
+    cfg = tomllib.loads((REPO / "pyproject.toml").read_text())
+    include = cfg["tool"]["setuptools"]["packages"]["find"]["include"]
+    packages = [".".join(p.parent.relative_to(REPO).parts)
+                for pkg in PACKAGES for p in (REPO / pkg).rglob("__init__.py")]
+    assert "turbines.structure.bodies" in packages
+    missing = [p for p in packages if not any(fnmatch.fnmatch(p, pat) for pat in include)]
+    assert missing == []
