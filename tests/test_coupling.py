@@ -248,7 +248,7 @@ def test_root_moment_channels_do_not_depend_on_the_load_lead():
     means = {}
     for h in (0.04, 0.01):
         df = simulate(steady_wind(wind_speed=11.0, blade=BodyOptions(model="rigid"),
-                                            tower=None, duration=12.0, h=h, output_dt=0.02))
+                                            tower=None, duration=12.0, h=h, output_dt=0.04))
         d = df[df.time >= 6.0]
         means[h] = (d.bladeRootBending_Mx_1.mean(), d.bladeRootBending_My_1.mean())
     assert means[0.04][0] == pytest.approx(means[0.01][0], rel=0.002)
