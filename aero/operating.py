@@ -23,15 +23,20 @@ class Optimum:
 
 
 def optimum(rotor: RotorGeometry, options: BEMOptions = BEMOptions(), wind: float = 8.0,
-            tsr_range=(4.0, 14.0), pitch_range_deg=(-4.0, 6.0)) -> Optimum:
-    """Maximum of Cp over tip-speed ratio and pitch (grid, then a 1D refinement of each)."""
+            tsr_range=(4.0, 14.0), pitch_range_deg=(-4.0, 6.0), progress=None) -> Optimum:
+    """Maximum of Cp over tip-speed ratio and pitch (grid, then a 1D refinement of each).
+    ``progress(done, total)`` is called after each grid row and after the refinement."""
     R = rotor.tip_radius
 
     def cp(tsr, pitch):
         return solve(rotor, wind, tsr * wind / R, pitch, options=options).cp
     lams = np.arange(tsr_range[0], tsr_range[1] + 1e-9, 0.5)
     pitches = np.radians(np.arange(pitch_range_deg[0], pitch_range_deg[1] + 1e-9, 1.0))
-    grid = np.array([[cp(l, p) for p in pitches] for l in lams])
+    report = progress or (lambda done, total: None)
+    grid = np.zeros((len(lams), len(pitches)))
+    for i, lam in enumerate(lams):
+        grid[i] = [cp(lam, p) for p in pitches]
+        report(i + 1, len(lams) + 1)
     i, j = np.unravel_index(np.argmax(grid), grid.shape)
     lam, pit = lams[i], pitches[j]
     for _ in range(2):
@@ -40,12 +45,17 @@ def optimum(rotor: RotorGeometry, options: BEMOptions = BEMOptions(), wind: floa
         pit = minimize_scalar(lambda p, lam=lam: -cp(lam, p), bounds=(pit - np.radians(1.0),
                                                              pit + np.radians(1.0)),
                               method="bounded", options={"xatol": 1e-5}).x
+    report(len(lams) + 1, len(lams) + 1)
     return Optimum(float(lam), float(pit), float(cp(lam, pit)))
 
 
 def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
-                    options: BEMOptions = BEMOptions()) -> tuple[list[dict], dict]:
+                    options: BEMOptions = BEMOptions(),
+                    progress=None) -> tuple[list[dict], dict]:
     """Operating points for hub-height ``winds`` [m/s]; returns (points, summary).
+
+    ``progress(done, total)``, if given, is called during the optimum search, after the
+    rated-speed solve and after each wind speed (the optimum search counts as ten points).
 
     Each point has wind_speed_m_s, rotor_speed_rpm, pitch_deg, tsr, aero_power_W,
     electrical_power_W, thrust_N, torque_Nm, cp, ct, converged. The summary gives the optimal
@@ -54,7 +64,12 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
     op = defn.operation
     rotor = rotor or RotorGeometry.from_turbine(defn)
     R = rotor.tip_radius
-    best = optimum(rotor, options)
+    winds = np.atleast_1d(winds).astype(float)
+    report = progress or (lambda done, total: None)
+    total = len(winds) + 11
+    report(0, total)
+    best = optimum(rotor, options, progress=lambda d, n: report(10 * d / n, total))
+    report(10, total)
     w_min = op.min_rotor_speed_rpm * np.pi / 30
     w_rat = op.rated_rotor_speed_rpm * np.pi / 30
     eta, p_rated = op.efficiency, op.rated_power_w
@@ -63,8 +78,9 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
         return eta * solve(rotor, v, w, p, options=options).power
     v_rated = brentq(lambda v: elec(v, w_rat, best.pitch) - p_rated, op.cut_in_wind_m_s,
                      op.cut_out_wind_m_s, xtol=1e-4)
+    report(11, total)
     points = []
-    for v in np.atleast_1d(winds).astype(float):
+    for v in winds:
         if v <= v_rated:
             w = float(np.clip(best.tsr * v / R, w_min, w_rat))
             pitch = best.pitch
@@ -78,6 +94,7 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
                        "aero_power_W": r.power, "electrical_power_W": eta * r.power,
                        "thrust_N": r.thrust, "torque_Nm": r.torque, "cp": r.cp, "ct": r.ct,
                        "converged": r.all_converged})
+        report(len(points) + 11, total)
     summary = {"optimal_tsr": best.tsr, "fine_pitch_deg": float(np.degrees(best.pitch)),
                "cp_max": best.cp, "rated_wind_m_s": float(v_rated),
                "rated_tsr": float(w_rat * R / v_rated),

@@ -202,13 +202,14 @@ def read_load_tables(path, azimuth_convention: str = "flexrotor") -> LoadTables:
 
 def streamtube_tables(defn, winds, omega: float | Callable[[float], float],
                       points: dict | None = None, n_slices: int = 40,
-                      n_azimuth: int = 36, model: str = "dms") -> LoadTables:
+                      n_azimuth: int = 36, model: str = "dms", progress=None) -> LoadTables:
     """Generate load tables from the streamtube model for a :class:`VawtDefinition`.
 
     ``winds`` [m/s]; ``omega`` rotor speed [rad/s], constant or a function of the wind speed;
     ``points`` the number of equal strips per group (default the definition's ``load_points``;
     points at the strip centres). ``n_azimuth`` streamtubes per half give the azimuth grid
     (2 n_azimuth uniform points; 36 -> 5 deg). Slices are interpolated to the points' heights.
+    ``progress(done, total)``, if given, is called after each (blade group, wind speed) solve.
     """
     if model != "dms":
         raise DefinitionError("only the double-multiple streamtube model ('dms') is available; "
@@ -218,6 +219,9 @@ def streamtube_tables(defn, winds, omega: float | Callable[[float], float],
         raise ValueError(f"wind speeds must be positive and increasing (got {winds.tolist()})")
     om_of = omega if callable(omega) else (lambda w: float(omega))
     rotors = rotors_from_definition(defn, n_slices)
+    report = progress or (lambda done, total: None)
+    total, done = len(defn.groups) * len(winds), 0
+    report(0, total)
     out = {}
     for g, rotor in zip(defn.groups, rotors):
         n = int((points or {}).get(g.name, g.load_points or 40))
@@ -230,6 +234,8 @@ def streamtube_tables(defn, winds, omega: float | Callable[[float], float],
             om = float(om_of(w))
             oms.append(om)
             res = dms(rotor, w, om, n_azimuth)
+            done += 1
+            report(done, total)
             psi = np.mod(res.psi, 2 * np.pi)
             order = np.argsort(psi)
             if fn is None:

@@ -33,6 +33,7 @@ from .cases import load_cases
 from .config import AeroConfig, DriveConfig, ProcedureConfig, RunConfig, TurbineRef, WindConfig
 from .plots import campbell_plot, power_curve_plot, speed_torque_plot, torque_azimuth_plot
 from .procedures import compare_cases
+from .progress import Bar, say
 from .results import atomic_write_bytes, write_frame
 from .runner import CHANNELS_FILE, SUMMARY_FILE, run_case
 
@@ -147,14 +148,21 @@ def _hawt(turbine, variant, command):
 
 def _modal(args) -> int:
     defn = _hawt(args.turbine, args.variant, "modal")
-    if args.component == "blade":
-        opts = BodyOptions(model=args.blade_model, n_elements=args.elements, n_modes=args.modes)
-        modes = blade_modes(defn.blade, opts, rpm=args.rpm, n_modes=args.n, layout=defn.layout)
-    elif args.component == "tower":
-        opts = BodyOptions(model=args.tower_model, n_elements=args.elements, n_modes=args.modes)
-        modes = tower_modes(defn, opts, n_modes=args.n)
-    else:
-        modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n)
+    # one solve (with a spin-up simulation for a rotating blade): the bar shows elapsed time
+    with Bar(f"{args.component} modes", "solve", quiet=args.quiet) as bar:
+        bar(0, 1)
+        if args.component == "blade":
+            opts = BodyOptions(model=args.blade_model, n_elements=args.elements,
+                               n_modes=args.modes)
+            modes = blade_modes(defn.blade, opts, rpm=args.rpm, n_modes=args.n,
+                                layout=defn.layout)
+        elif args.component == "tower":
+            opts = BodyOptions(model=args.tower_model, n_elements=args.elements,
+                               n_modes=args.modes)
+            modes = tower_modes(defn, opts, n_modes=args.n)
+        else:
+            modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n)
+        bar(1, 1)
     result = {"turbine": defn.name, "variant": defn.variant, "component": args.component,
               "model": args.tower_model if args.component == "tower" else args.blade_model,
               "rpm": args.rpm, "modes": [m.as_dict() for m in modes]}
@@ -177,7 +185,8 @@ def _campbell(args) -> int:
     defn = _hawt(args.turbine, args.variant, "campbell")
     _writable_dir(args.out, "--out")
     rpm = np.arange(0.0, args.rpm_max + 1e-9, args.rpm_step)
-    df = campbell(defn, rpm, _turbine_options(args), n_modes=args.n)
+    with Bar("campbell", "speed", quiet=args.quiet) as bar:
+        df = campbell(defn, rpm, _turbine_options(args), n_modes=args.n, progress=bar)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_frame(df, out / "campbell.csv")
@@ -217,9 +226,12 @@ def _steady_vawt(defn, args) -> int:
     R = defn.max_radius_m
     area = sum(r.swept_area for r in rotors)
     points = []
-    for tsr in _range(args.tsr, "--tsr", 0.1, 50.0):
+    tsrs = _range(args.tsr, "--tsr", 0.1, 50.0)
+    bar = Bar(f"{args.model}", "point", quiet=args.quiet)
+    for tsr in tsrs:
         V = omega * R / tsr
         res = [dms(r, V, omega) for r in rotors]
+        bar(len(points) + 1, len(tsrs))
         power = sum(r.power for r in res)
         points.append({"tsr": float(tsr), "wind_speed_m_s": V,
                        "cp": power / (0.5 * defn.air_density_kg_m3 * area * V**3),
@@ -266,7 +278,8 @@ def _steady(args) -> int:
                    "m/s (the definition's cut-in to cut-out)")
     if args.plot:
         _writable_file(args.plot, "--plot")
-    points, summary = operating_curve(defn, winds, options=opts)
+    with Bar("operating curve", "point", quiet=args.quiet) as bar:
+        points, summary = operating_curve(defn, winds, options=opts, progress=bar)
     if args.plot:
         power_curve_plot(points, args.plot, title=f"{defn.name} steady operating curve")
     if args.json:
@@ -305,9 +318,10 @@ def _omega_law(defn, args):
 def _tables(args) -> int:
     defn = _vawt(args.turbine, args.variant)
     _writable_file(args.out, "--out")
-    tabs = streamtube_tables(defn, _range(args.wind, "--wind", 0.5, 80.0, "m/s"),
-                             _omega_law(defn, args),
-                             n_azimuth=args.azimuth_points // 2)
+    with Bar("load tables", "solve", quiet=args.quiet) as bar:
+        tabs = streamtube_tables(defn, _range(args.wind, "--wind", 0.5, 80.0, "m/s"),
+                                 _omega_law(defn, args), n_azimuth=args.azimuth_points // 2,
+                                 progress=bar)
     path = tabs.write(args.out)
     n = sum(len(t.arc) for t in tabs.groups.values())
     n_wind = len(next(iter(tabs.groups.values())).wind)
@@ -334,9 +348,7 @@ def _torque(args) -> int:
             raise DefinitionError("unknown blade model; choose from rigid, cms, beam", None,
                                   "--blades", m)
 
-    def progress(msg):
-        if not args.quiet:
-            print(msg, file=sys.stderr, flush=True)
+    progress = say(args.quiet)
     if args.loads == "streamtube" and any(m != "rigid" for m in models):
         print("warning: flexible blades under live (quasi-steady) streamtube loads do not reach a "
               "periodic response on the X-Rotor (a torsion limit cycle, docs/xrotor.md); "
@@ -409,8 +421,7 @@ def _batch(args) -> int:
     cases = load_cases(args.matrix)
     _writable_dir(args.out, "--out")
     table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,
-                      progress=None if args.quiet else
-                      (lambda m: print(m, file=sys.stderr, flush=True)))
+                      progress=None if args.quiet else say())
     with pd.option_context("display.width", 160, "display.max_columns", 12):
         print(table[[c for c in ("case", "status", "skipped", "wall_time_s") if c in table]]
               .to_string(index=False))
@@ -515,13 +526,11 @@ def build_parser() -> argparse.ArgumentParser:
                     help="limit of imposed revolutions while waiting for a periodic response")
     tq.add_argument("--out", help="folder for histories, torque-vs-azimuth CSV and PNG figures")
     tq.add_argument("--json", action="store_true", help="print JSON")
-    tq.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
     tq.set_defaults(func=_torque)
 
     run = sub.add_parser("run", help="run one load case file (YAML; loads/cases.py)")
     run.add_argument("case", help="case file")
     run.add_argument("--out", required=True, help="output folder (channels.parquet, summary.json)")
-    run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--force", action="store_true",
                      help="overwrite the results of an earlier run in --out")
     run.set_defaults(func=_run)
@@ -532,8 +541,11 @@ def build_parser() -> argparse.ArgumentParser:
     bat.add_argument("--workers", type=COUNT, help="local processes (default: CPU count)")
     bat.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. "
                                          "tcp://host:8786")
-    bat.add_argument("--quiet", action="store_true", help="no per-case messages on stderr")
     bat.set_defaults(func=_batch)
+    for command in sub.choices.values():
+        command.add_argument("--quiet", action="store_true",
+                             help="no progress bars or messages on stderr (warnings and "
+                                  "errors are still printed)")
     return parser
 
 

@@ -242,8 +242,9 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         step.reset()
         status = run(T_run)
         means.append(step.q_int / (n_rev * h))
-        say(f"{case.blade}: imposed revolution {len(means)}: mean torque "
-            f"{means[-1] / 1e3:.1f} kN m")
+        say(f"{case.blade}: imposed revolution {len(means)}/{case.max_revolutions} (periodicity "
+            f"checked from {max(case.min_revolutions, case.average_revolutions + 2)}): mean "
+            f"torque {means[-1] / 1e3:.1f} kN m")
         if _periodic(means, case):
             break
     periodic = _periodic(means, case)
@@ -284,7 +285,7 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         w_mean = step.w_int / T_free
         err = w_mean - case.omega
         trials.append((Q, w_mean, step.w_max - step.w_min))
-        say(f"{case.blade}: free run {it + 1}: torque {Q / 1e3:.1f} kN m, mean speed "
+        say(f"{case.blade}: free run {it + 1}/{case.max_iterations} (at most): torque {Q / 1e3:.1f} kN m, mean speed "
             f"{w_mean:.5f} rad/s ({100 * err / case.omega:+.3f} %)")
         free_df = model.results().iloc[n_rec:].reset_index(drop=True)
         if status != "completed" or abs(err) <= case.speed_tol * case.omega:

@@ -7,7 +7,6 @@ from __future__ import annotations
 import io
 import itertools
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -25,23 +24,11 @@ from .config import RunConfig, default_time_step
 from .hawt import stall_warnings
 from .post import statistics
 from .procedures import compare_cases, imposed_rotation_torque
+from .progress import Bar
+from .progress import say as progress_say
 from .results import atomic_write_bytes
 
 CHANNELS_FILE, SUMMARY_FILE = "channels.parquet", "summary.json"
-
-
-def _progress_bar(label):
-    state = {"next": 0.0}
-
-    def show(t, end):
-        frac = t / end if end > 0 else 1.0
-        if frac >= state["next"]:
-            print(f"\r{label}: {100 * min(frac, 1):5.1f} % (t = {t:.1f} s)", end="",
-                  file=sys.stderr, flush=True)
-            state["next"] += 0.05
-        if frac >= 1 - 1e-9:
-            print(file=sys.stderr)
-    return show
 
 
 def _select(df: pd.DataFrame, channels):
@@ -155,9 +142,9 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
                                       f"(e.g. {sorted(known)[:6]})", case.name,
                                       "outputs.channels", missing[0])
         h = case.time_step_s or default_time_step(case, defn.kind)
-        bar = _progress_bar(case.name) if progress else None
-        df = model.run(case.duration_s, h=h, on_step=coupling, output_dt=case.outputs.dt_s,
-                       progress=bar, extra_channels=extra)
+        with Bar(case.name, "s", quiet=not progress) as bar:
+            df = model.run(case.duration_s, h=h, on_step=coupling,
+                           output_dt=case.outputs.dt_s, progress=bar, extra_channels=extra)
         status = df.attrs["status"]
         warnings = stall_warnings(df, h)
         rpm = defn.rotor_speed_rpm if defn.kind == "vawt" else \
@@ -191,7 +178,7 @@ def _run_procedure(case: RunConfig, progress: bool):
         defn = load_turbine(case.turbine.name, case.turbine.variant)
         check_table(tables, case.wind.speed_m_s, case.drive.speed(defn.rotor_speed_rpm),
                     case.aero.table)
-    say = (lambda m: print(m, file=sys.stderr, flush=True)) if progress else None
+    say = progress_say(quiet=not progress)
     blade = case.structure.blade.model
     if case.procedure.kind == "imposed-rotation-torque":
         res = imposed_rotation_torque(torque_case(case, tables=tables), say)

@@ -187,9 +187,10 @@ def test_cli_modal_turbine_and_campbell(tmp_path):
                          text=True, check=True, cwd=REPO).stdout
     modes = json.loads(out)["modes"]
     assert modes[0]["label"].startswith("tower") and "fixed_frame_hz" in modes[0]
-    subprocess.run([sys.executable, "-m", "loads.cli", "campbell", "iwt-7.5-164", "--rpm-max",
-                    "8", "--rpm-step", "4", "-n", "8", "--out", str(tmp_path)], check=True,
-                   capture_output=True, cwd=REPO)
+    err = subprocess.run([sys.executable, "-m", "loads.cli", "campbell", "iwt-7.5-164",
+                          "--rpm-max", "8", "--rpm-step", "4", "-n", "8", "--out", str(tmp_path)],
+                         check=True, capture_output=True, text=True, cwd=REPO).stderr
+    assert "campbell: 100%" in err and "3/3 speed" in err      # progress bar with its total
     from loads.results import read_frame
     df = read_frame(tmp_path / "campbell.csv")
     assert sorted(df["rpm"].unique()) == [0.0, 4.0, 8.0]

@@ -221,7 +221,7 @@ def test_ctrl_c_during_run_keeps_what_was_computed(tmp_path):
                           str(out)], cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.PIPE,
                          text=True)
     seen, t0 = "", time.time()
-    while "5.0 %" not in seen and time.time() - t0 < 120 and p.poll() is None:
+    while "  2%|" not in seen and time.time() - t0 < 120 and p.poll() is None:
         seen += p.stderr.read(1)
     p.send_signal(signal.SIGINT)
     p.communicate(timeout=120)
@@ -231,3 +231,42 @@ def test_ctrl_c_during_run_keeps_what_was_computed(tmp_path):
     import pandas as pd
     df = pd.read_parquet(out / "channels.parquet")
     assert 0 < df["time"].iloc[-1] < 600.0
+
+
+@pytest.mark.parametrize("argv, label, total", [
+    (["tables", "xrotor", "--wind", "10:12:1", "--out", "{tmp}/t.csv"], "load tables", "6/6"),
+    (["steady", "xrotor", "--tsr", "3:4:0.5"], "dms", "3/3"),
+    (["modal", "iwt-7.5-164", "-n", "2"], "blade modes", "1/1"),
+])
+def test_commands_show_a_progress_bar_with_a_total_unless_quiet(argv, label, total, tmp_path,
+                                                                 capsys):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    rc, err = _run(argv, capsys)
+    assert rc == 0
+    last = err.replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith(f"{label}: 100%") and total in last and "<00:00" in last, last
+    rc, err = _run([*argv, "--quiet"], capsys)
+    assert rc == 0 and err == ""
+
+
+def test_every_command_takes_quiet():
+    import argparse
+
+    from loads.cli import build_parser
+    subs = next(a for a in build_parser()._actions
+                if isinstance(a, argparse._SubParsersAction))
+    assert [n for n, sp in subs.choices.items()
+            if "--quiet" not in sp._option_string_actions] == []
+
+
+def test_progress_callbacks_count_to_their_total():
+    """The computing layers report (done, total) monotonically up to total: the bars' totals
+    and remaining times come from these."""
+    from aero.tables import streamtube_tables
+    from turbines import load_turbine
+    calls = []
+    defn = load_turbine("xrotor")
+    streamtube_tables(defn, [10.0, 11.0, 12.0], 0.83, n_azimuth=8,
+                      progress=lambda d, n: calls.append((d, n)))
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and calls[-1] == (6, 6) and calls[0] == (0, 6)

@@ -306,14 +306,17 @@ def _tower_family(mbs, body, v):
     return max(parts, key=parts.get)
 
 
-def campbell(defn, rpm_values, options=None, n_modes: int = 12):
+def campbell(defn, rpm_values, options=None, n_modes: int = 12, progress=None):
     """Whole-turbine modes at each rotor speed [rpm]: one row per mode with ``rpm``, ``label``,
     ``frequency_hz`` (blade modes in the rotating frame), ``fixed_frame_hz`` and
-    ``damping_ratio``."""
+    ``damping_ratio``. ``progress(done, total)``, if given, is called after each speed."""
     rows = []
-    for rpm in rpm_values:
+    rpm_values = list(rpm_values)
+    for k, rpm in enumerate(rpm_values):
         for m in turbine_modes(defn, options, rpm=float(rpm), n_modes=n_modes):
             rows.append({"rpm": float(rpm), **m.as_dict()})
+        if progress is not None:
+            progress(k + 1, len(rpm_values))
     df = pd.DataFrame(rows)
     df.attrs["units"] = {"rpm": "rpm", "frequency_hz": "Hz", "fixed_frame_hz": "Hz",
                          "damping_ratio": "-"}
