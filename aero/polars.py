@@ -5,6 +5,7 @@ Angles in radians inside the numerics (files and definitions use degrees). Coeff
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -221,6 +222,45 @@ def read_aerodyn(path) -> list[PolarTable]:
     return tables
 
 
+def stall_grid(cl: np.ndarray, alpha_range_deg: float = 45.0):
+    """Dynamic-stall tables from lift rows ``cl`` (n, grid) on :data:`GRID_DEG` (Hansen,
+    Gaunaa & Madsen 2004): returns ((n, 3, grid) of f_st, cl_inv, cl_fs; alpha0 (n,) [rad];
+    attached lift slope (n,) [1/rad]). See :class:`StallTables`."""
+    g = np.radians(GRID_DEG)
+    n = cl.shape[0]
+    out = np.empty((n, 3, len(g)))
+    alpha0, slopes = np.zeros(n), np.zeros(n)
+    for i in range(n):
+        c = cl[i]
+        near = (g > np.radians(-15)) & (g < np.radians(10))
+        idx = np.flatnonzero(near)
+        cross = idx[:-1][np.sign(c[idx[:-1]]) != np.sign(c[idx[1:]])]
+        if len(cross):
+            j = cross[np.argmin(np.abs(g[cross]))]
+            a0 = g[j] - c[j] * (g[j + 1] - g[j]) / (c[j + 1] - c[j])
+        else:
+            a0 = 0.0
+        win = np.abs(g - a0) < np.radians(4.0)
+        slope = np.polyfit(g[win] - a0, c[win], 1)[0] if win.sum() > 2 else 2 * np.pi
+        slope = max(slope, 0.5)
+        inv = slope * (g - a0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(np.abs(inv) > 1e-9, c / inv, 1.0)
+            f = np.where(ratio > 0.25, (2 * np.sqrt(np.clip(ratio, 0.25, None)) - 1) ** 2, 0.0)
+        f = np.clip(f, 0.0, 1.0)
+        far = np.abs(g - a0) > np.radians(alpha_range_deg)
+        f[far] = 0.0
+        attached = f >= 0.999
+        f = np.where(attached, 1.0, f)
+        inv = np.where(attached, c, inv)   # where the polar lies on or above the line
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fs = np.where(attached, inv / 2, (c - f * inv) / (1 - f))
+        fs[far] = c[far]
+        out[i, 0], out[i, 1], out[i, 2] = f, inv, fs
+        alpha0[i], slopes[i] = a0, slope
+    return out, alpha0, slopes
+
+
 class StallTables:
     """Per-station tables for Oye's dynamic-stall model (Hansen, Gaunaa & Madsen 2004):
     attached-flow lift ``cl_inv = cl_alpha (alpha - alpha0)``, static separation function
@@ -231,40 +271,7 @@ class StallTables:
     that ``f_st cl_inv + (1 - f_st) cl_fs`` reproduces the static polar exactly."""
 
     def __init__(self, polars: StationPolars, alpha_range_deg: float = 45.0):
-        g = np.radians(GRID_DEG)
-        n = polars.n
-        cl = polars.data[:, 0, :]
-        out = np.empty((n, 3, len(g)))
-        self.alpha0 = np.zeros(n)
-        self.slope = np.zeros(n)
-        for i in range(n):
-            c = cl[i]
-            near = (g > np.radians(-15)) & (g < np.radians(10))
-            idx = np.flatnonzero(near)
-            cross = idx[:-1][np.sign(c[idx[:-1]]) != np.sign(c[idx[1:]])]
-            if len(cross):
-                j = cross[np.argmin(np.abs(g[cross]))]
-                a0 = g[j] - c[j] * (g[j + 1] - g[j]) / (c[j + 1] - c[j])
-            else:
-                a0 = 0.0
-            win = np.abs(g - a0) < np.radians(4.0)
-            slope = np.polyfit(g[win] - a0, c[win], 1)[0] if win.sum() > 2 else 2 * np.pi
-            slope = max(slope, 0.5)
-            inv = slope * (g - a0)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.where(np.abs(inv) > 1e-9, c / inv, 1.0)
-                f = np.where(ratio > 0.25, (2 * np.sqrt(np.clip(ratio, 0.25, None)) - 1) ** 2, 0.0)
-            f = np.clip(f, 0.0, 1.0)
-            far = np.abs(g - a0) > np.radians(alpha_range_deg)
-            f[far] = 0.0
-            attached = f >= 0.999
-            f = np.where(attached, 1.0, f)
-            inv = np.where(attached, c, inv)   # where the polar lies on or above the line
-            with np.errstate(divide="ignore", invalid="ignore"):
-                fs = np.where(attached, inv / 2, (c - f * inv) / (1 - f))
-            fs[far] = c[far]
-            out[i, 0], out[i, 1], out[i, 2] = f, inv, fs
-            self.alpha0[i], self.slope[i] = a0, slope
+        out, self.alpha0, self.slope = stall_grid(polars.data[:, 0, :], alpha_range_deg)
         self._tables = StationPolars(out)
 
     def __call__(self, alpha):
@@ -289,6 +296,13 @@ class ReynoldsPolars:
         self._grid = np.array([t.on_grid() for t in tabs])        # (m, 3, g)
         self._a0 = np.radians(GRID_DEG[0])
         self._da = np.radians(GRID_DEG[1] - GRID_DEG[0])
+
+    def stall_tables(self, alpha_range_deg: float = 45.0) -> ReynoldsPolars:
+        """The dynamic-stall tables (f_st, cl_inv, cl_fs; :func:`stall_grid`) of every
+        Reynolds table, looked up at (alpha, Re) as the polars are."""
+        out = copy.copy(self)
+        out._grid = stall_grid(self._grid[:, 0, :], alpha_range_deg)[0]
+        return out
 
     def __call__(self, alpha, reynolds):
         alpha = np.asarray(alpha, float)
