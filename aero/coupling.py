@@ -34,6 +34,7 @@ from .bem import (
     turning,
 )
 from .polars import StallTables
+from .unsteady import UNSTEADY_MODELS, UnsteadySections
 
 #: induction dynamics of the time-domain BEM
 INFLOW_MODELS = Registry("inflow model")
@@ -83,11 +84,22 @@ class UnsteadyBEM:
         At the first call, relax the induction to its blade-element/momentum fixed point for
         the initial geometry (so that a run starts near equilibrium instead of spending several
         dynamic-inflow time constants, about 20 s each at 8 m/s, getting there).
+    unsteady : {'none', 'attached', 'dynamic-stall'}
+        Unsteady section aerodynamics (:mod:`aero.unsteady`): the Wagner lag at the
+        three-quarter-chord angle (pitch rate from the stations' angular velocity) and the
+        apparent mass, with or without the separation dynamics; the induction sees the
+        resulting lift and drag. 'dynamic-stall' replaces ``dynamic_stall`` (Oye), which it
+        contains; the two together are refused.
     """
 
     def __init__(self, rotor: RotorGeometry, inflow: str = "oye",
                  options: BEMOptions = BEMOptions(), relax_s: float = 0.05,
-                 warm_start: bool = True, dynamic_stall: bool = False):
+                 warm_start: bool = True, dynamic_stall: bool = False, unsteady: str = "none"):
+        UNSTEADY_MODELS.get(unsteady)
+        if dynamic_stall and unsteady != "none":
+            raise ValueError("Oye's dynamic stall (dynamic_stall) and the unsteady section "
+                             f"model {unsteady!r} are alternatives; choose one")
+        self.unsteady, self.sections = unsteady, None
         self.warm_start = warm_start
         self.stall = StallTables(rotor.polars) if dynamic_stall else None
         self.f_sep = None
@@ -106,13 +118,15 @@ class UnsteadyBEM:
 
     def loads(self, t: float, wind_velocity: np.ndarray, position: np.ndarray,
               rotation: np.ndarray, velocity: np.ndarray, hub_centre: np.ndarray,
-              shaft_axis: np.ndarray, hub_wind_speed: float):
+              shaft_axis: np.ndarray, hub_wind_speed: float,
+              angular_velocity: np.ndarray | None = None):
         """Forces (B,n,3) [N] and moments (B,n,3) [N m] at the stations, global frame.
 
         ``wind_velocity`` (B,n,3) [m/s] is the free wind at the stations, ``position`` (B,n,3)
         [m], ``rotation`` (B,n,3,3) the c2 frames, ``velocity`` (B,n,3) [m/s] the structural
         velocities, ``hub_centre`` [m], ``shaft_axis`` (unit, downwind), ``hub_wind_speed`` the
-        reference speed for the dynamic-inflow time constants [m/s].
+        reference speed for the dynamic-inflow time constants [m/s], ``angular_velocity``
+        (B,n,3) [rad/s] of the station frames (needed by the unsteady section models).
         """
         r = self.rotor
         axis = np.asarray(shaft_axis, float)
@@ -146,17 +160,25 @@ class UnsteadyBEM:
         un = Vx - W_n
         ut = Vy + self.W[..., 1]
         alpha = self._alpha(un, ut, e_n, e_t, x_c, y_c)
-        cl, cd, cm = r.polars(alpha)
         speed = np.hypot(un, ut)
-        if self.stall is not None:
-            cl = self._dynamic_lift(t, alpha, speed, cl)
-        # drag along e_d = u / W, lift along e_l = e_d x e_s = (un e_t + ut e_n) / W (e_n x e_s
-        # = e_t, e_t x e_s = -e_n): normal and tangential force per length, no cross products
-        q = 0.5 * r.air_density * r.chord * speed
-        Np = q * (cl * ut + cd * un)                                              # N/m
-        Tp = q * (cl * un - cd * ut)
-        force = (Np * r.width)[..., None] * e_n + (Tp * r.width)[..., None] * e_t
-        moment = (q * speed * r.chord * cm * r.width)[..., None] * e_s
+        if self.unsteady != "none":
+            if angular_velocity is None:
+                raise ValueError(f"unsteady={self.unsteady!r} needs the stations' angular "
+                                 "velocities")
+            force, moment, cl, cd = self._unsteady_loads(t, un, ut, e_n, e_t, rotation,
+                                                         angular_velocity)
+            Np, Tp = (force * e_n).sum(-1) / r.width, (force * e_t).sum(-1) / r.width
+        else:
+            cl, cd, cm = r.polars(alpha)
+            if self.stall is not None:
+                cl = self._dynamic_lift(t, alpha, speed, cl)
+            # drag along e_d = u / W, lift along e_l = e_d x e_s = (un e_t + ut e_n) / W
+            # (e_n x e_s = e_t, e_t x e_s = -e_n): normal and tangential force per length
+            q = 0.5 * r.air_density * r.chord * speed
+            Np = q * (cl * ut + cd * un)                                          # N/m
+            Tp = q * (cl * un - cd * ut)
+            force = (Np * r.width)[..., None] * e_n + (Tp * r.width)[..., None] * e_t
+            moment = (q * speed * r.chord * cm * r.width)[..., None] * e_s
         phi = np.arctan2(un, ut)
         if self._skew is None:
             self._update_induction(t, phi, cl, cd, Vx, Vy, radius, hub_wind_speed)
@@ -168,6 +190,35 @@ class UnsteadyBEM:
         self._flow = (alpha, Vx, Vy, speed, Np, Tp, phi)
         self._flow_cache = None
         return force, moment
+
+    def _unsteady_loads(self, t, un, ut, e_n, e_t, rotation, omega):
+        """Forces and moments (B,n,3) of :class:`aero.unsteady.UnsteadySections` over the
+        strip widths, and the effective lift and drag coefficients the induction sees."""
+        r = self.rotor
+        if self.sections is None:
+            if not np.all(np.linalg.det(rotation) > 0):
+                raise ValueError("rotation: station frames must be right-handed")
+            table = r.polars.with_stall() if self.unsteady == "dynamic-stall" else r.polars
+            self.sections = UnsteadySections(self.unsteady, np.broadcast_to(r.chord, un.shape),
+                                             table.rows, r.air_density)
+        u = un[..., None] * e_n - ut[..., None] * e_t
+        f, m = self.sections.loads(t, u, rotation, omega)
+        w = r.width[..., None]
+        return f * w, m * w, self.sections.flow.cl, self.sections.flow.cd
+
+    def save_state(self):
+        """The induction and unsteady-aerodynamic states (to rerun from a saved structure)."""
+        keep = ("W", "W_int", "W_qs_old", "t_old", "f_sep", "_t_stall")
+        return ({k: (v.copy() if isinstance(v, np.ndarray) else v)
+                 for k, v in ((k, getattr(self, k)) for k in keep)},
+                None if self.sections is None else self.sections.save_state())
+
+    def restore_state(self, saved) -> None:
+        values, sections = saved
+        for k, v in values.items():
+            setattr(self, k, v.copy() if isinstance(v, np.ndarray) else v)
+        if self.sections is not None:
+            self.sections.restore_state(sections)
 
     @property
     def stalled_fraction(self) -> float:

@@ -161,6 +161,24 @@ class StationPolars:
         lifting = cl[rows, ip] >= min_cl_max
         return (np.where(lifting, a[ip], np.nan), np.where(lifting, a[ineg], np.nan))
 
+    def with_stall(self, alpha_range_deg: float = 45.0) -> StationPolars:
+        """Polars with the dynamic-stall rows (:func:`stall_grid`) appended: :meth:`rows`
+        gives cl, cd, cm, f_st, cl_inv, cl_fs."""
+        return StationPolars(np.concatenate(
+            [self.data[:, :3], stall_grid(self.data[:, 0, :], alpha_range_deg)[0]], axis=1))
+
+    def rows(self, alpha: np.ndarray, reynolds=None) -> np.ndarray:
+        """Every tabulated row at ``alpha`` (..., n): array (..., n, rows). ``reynolds`` is
+        ignored (one table per station)."""
+        alpha = np.asarray(alpha, float)
+        wrapped = (alpha + np.pi) % (2 * np.pi) - np.pi
+        x = (wrapped - self._a0) / self._da
+        i = np.clip(np.floor(x).astype(int), 0, self._ng - 2)
+        w = (x - i)[..., None]
+        rows = np.arange(self.n)
+        lo = self.data[rows, :, i]
+        return lo + (self.data[rows, :, i + 1] - lo) * w
+
     def __call__(self, alpha: np.ndarray):
         """cl, cd, cm at ``alpha`` [rad] of shape (..., n): the last axis is the station."""
         alpha = np.asarray(alpha, float)
@@ -303,6 +321,32 @@ class ReynoldsPolars:
         out = copy.copy(self)
         out._grid = stall_grid(self._grid[:, 0, :], alpha_range_deg)[0]
         return out
+
+    def with_stall(self, alpha_range_deg: float = 45.0) -> ReynoldsPolars:
+        """Polars with the dynamic-stall rows appended: :meth:`rows` gives cl, cd, cm, f_st,
+        cl_inv, cl_fs (one lookup for the unsteady model)."""
+        out = copy.copy(self)
+        out._grid = np.concatenate([self._grid[:, :3], self.stall_tables(
+            alpha_range_deg)._grid], axis=1)
+        return out
+
+    def rows(self, alpha, reynolds) -> np.ndarray:
+        """Every tabulated row at (alpha, Re): array (..., rows)."""
+        alpha = np.asarray(alpha, float)
+        lr = np.log(np.clip(np.asarray(reynolds, float), self.reynolds[0], self.reynolds[-1]))
+        alpha, lr = np.broadcast_arrays(alpha, lr)
+        x = (((alpha + np.pi) % (2 * np.pi) - np.pi) - self._a0) / self._da
+        i = np.clip(np.floor(x).astype(int), 0, self._grid.shape[2] - 2)
+        wa = (x - i)[..., None]
+        g = self._grid
+        if len(self._log) == 1:
+            lo = g[0, :, i]
+            return lo + (g[0, :, i + 1] - lo) * wa
+        j = np.clip(np.searchsorted(self._log, lr, side="right") - 1, 0, len(self._log) - 2)
+        wr = ((lr - self._log[j]) / (self._log[j + 1] - self._log[j]))[..., None]
+        lo_re = g[j, :, i] + (g[j, :, i + 1] - g[j, :, i]) * wa
+        hi_re = g[j + 1, :, i] + (g[j + 1, :, i + 1] - g[j + 1, :, i]) * wa
+        return lo_re + (hi_re - lo_re) * wr
 
     def __call__(self, alpha, reynolds):
         alpha = np.asarray(alpha, float)

@@ -50,6 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from turbines.definition.frames import cross_rows
 from turbines.registry import Registry
 
 #: unsteady section models (the run configuration's ``aero.unsteady``)
@@ -119,25 +120,22 @@ class UnsteadySections:
     chord : array [m]
         Chord of each section (any shape S; the inputs of :meth:`loads` have shape S (+ (3,)).
     polars : callable
-        ``polars(alpha, reynolds) -> (cl, cd, cm)`` static coefficients, arrays of shape S.
-    stall : callable, optional
-        ``stall(alpha, reynolds) -> (f_st, cl_inv, cl_fs)`` (:func:`aero.polars.stall_grid`
-        tables), needed by 'dynamic-stall'.
+        ``polars(alpha, reynolds) -> array (S, rows)``: the static cl, cd, cm, and for
+        'dynamic-stall' also f_st, cl_inv, cl_fs (:func:`aero.polars.stall_grid`), e.g. the
+        ``rows`` method of :meth:`aero.polars.ReynoldsPolars.with_stall`.
     air_density : float [kg/m^3]
     fit : IndicialFit
     apparent_mass : bool
         Include the apparent-mass lift and couple.
     """
 
-    def __init__(self, model: str, chord, polars, stall=None, air_density: float = 1.225,
+    def __init__(self, model: str, chord, polars, air_density: float = 1.225,
                  fit: IndicialFit = WAGNER_FIT, apparent_mass: bool = True):
         UNSTEADY_MODELS.get(model)
         if model == "none":
             raise ValueError("UnsteadySections models 'attached' or 'dynamic-stall'; 'none' is "
                              "the couplings' quasi-steady path")
-        if model == "dynamic-stall" and stall is None:
-            raise ValueError("dynamic stall needs the stall tables (aero.polars.stall_grid)")
-        self.model, self.polars, self.stall = model, polars, stall
+        self.model, self.polars, self.stall = model, polars, model == "dynamic-stall"
         self.chord = np.asarray(chord, float)
         self.rho, self.fit, self.apparent_mass = float(air_density), fit, apparent_mass
         self._A = np.asarray(fit.A, float).reshape((-1,) + (1,) * self.chord.ndim)
@@ -169,27 +167,32 @@ class UnsteadySections:
         c = self.chord
         b = 0.5 * c
         x_c, y_c, z_c = frames[..., :, 0], frames[..., :, 1], frames[..., :, 2]
-        w_x = np.cross(omega, x_c)
-        u34 = u_qc + 0.5 * c[..., None] * w_x
-        umid = u_qc + 0.25 * c[..., None] * w_x
+        w_x = cross_rows(omega, x_c)
 
         def dot(a, e):
             return (a * e).sum(-1)
-        alpha_qc = np.arctan2(dot(u_qc, y_c), -dot(u_qc, x_c))
-        alpha_34 = np.arctan2(dot(u34, y_c), -dot(u34, x_c))
-        speed = np.sqrt(dot(u_qc, u_qc))
-        w_mid, u_chord = dot(umid, y_c), -dot(umid, x_c)
+        ux, uy = dot(u_qc, x_c), dot(u_qc, y_c)
+        wxx, wxy = dot(w_x, x_c), dot(w_x, y_c)
+        alpha_qc = np.arctan2(uy, -ux)
+        alpha_34 = np.arctan2(uy + 0.5 * c * wxy, -(ux + 0.5 * c * wxx))
+        speed = np.sqrt(ux * ux + uy * uy)
+        w_mid, u_chord = uy + 0.25 * c * wxy, -(ux + 0.25 * c * wxx)
         pitch_rate = dot(omega, z_c)
-        st = self._advance(t, alpha_34, speed, w_mid, pitch_rate, reynolds, b)
+        st = self._advance(t, alpha_34, speed, w_mid, pitch_rate, b, reynolds)
         alpha_E = st["alpha_E"]
-        cl, cd, cm = self.polars(alpha_E, reynolds)
-        if self.model == "dynamic-stall":
-            _, cl_inv, cl_fs = self.stall(alpha_E, reynolds)
-            cl = st["f"] * cl_inv + (1 - st["f"]) * cl_fs
-        cd = cd + _wrap(alpha_34 - alpha_E) * cl
+        if self.stall:
+            both = self.polars(np.stack([alpha_E, st["alpha_F"]]), reynolds)
+            rows, f_st_F = both[0], both[1][..., 3]
+            f = st["f"] if st["new"] else f_st_F + (st["f"] - f_st_F) * st["e_f"]
+            st["f"] = f
+            cl = f * rows[..., 4] + (1 - f) * rows[..., 5]
+        else:
+            rows = self.polars(alpha_E, reynolds)
+            cl = rows[..., 0]
+        cd, cm = rows[..., 1] + _wrap(alpha_34 - alpha_E) * cl, rows[..., 2]
         q = 0.5 * self.rho * speed**2 * c
         e_d = u_qc / np.maximum(speed, 1e-12)[..., None]
-        e_l = np.cross(e_d, z_c)
+        e_l = cross_rows(e_d, z_c)
         force = (q * cl)[..., None] * e_l + (q * cd)[..., None] * e_d
         moment = q * c * cm
         lift_am = moment_am = np.zeros_like(speed)
@@ -203,20 +206,23 @@ class UnsteadySections:
                                 lift_am, moment_am)
         return force, moment[..., None] * z_c
 
-    def _advance(self, t, alpha_34, speed, w_mid, pitch_rate, reynolds, b):
+    def _advance(self, t, alpha_34, speed, w_mid, pitch_rate, b, reynolds):
+        """The lag states at ``t``; the separation point's update needs f_st(alpha_F) and is
+        finished in :meth:`loads` (``e_f``: its decay factor over the step)."""
         s = self._state
-        fresh = s is None or t < s["t"] - 1e-12
-        if fresh:
+        if s is None or t < s["t"] - 1e-12:
             zero = np.zeros_like(alpha_34)
             s = {"t": float(t), "x": np.zeros((len(self.fit.A), *alpha_34.shape)),
-                 "alpha_34": alpha_34, "alpha_E": alpha_34, "d_F": zero, "speed": speed,
-                 "w_mid": w_mid, "pitch_rate": pitch_rate, "w_rate": zero, "pitch_acc": zero}
-            if self.model == "dynamic-stall":
-                s["f"] = self.stall(alpha_34, reynolds)[0]
+                 "alpha_34": alpha_34, "alpha_E": alpha_34, "alpha_F": alpha_34, "d_F": zero,
+                 "speed": speed, "w_mid": w_mid, "pitch_rate": pitch_rate, "w_rate": zero,
+                 "pitch_acc": zero, "new": True}
+            if self.stall:
+                s["f"] = self.polars(alpha_34, reynolds)[..., 3]
             self._state = s
             return s
         dt = float(t) - s["t"]
         if dt <= 0.0:                     # the same time again: no advance
+            s["new"] = True               # (f is already the value at t)
             return s
         U = np.maximum(0.5 * (speed + s["speed"]), 1e-6)
         d_alpha = _wrap(alpha_34 - s["alpha_34"])
@@ -226,13 +232,13 @@ class UnsteadySections:
         new = {"t": float(t), "x": x, "alpha_34": alpha_34, "alpha_E": alpha_E,
                "speed": speed, "w_mid": w_mid, "pitch_rate": pitch_rate,
                "w_rate": (w_mid - s["w_mid"]) / dt,
-               "pitch_acc": (pitch_rate - s["pitch_rate"]) / dt, "d_F": s["d_F"]}
-        if self.model == "dynamic-stall":
+               "pitch_acc": (pitch_rate - s["pitch_rate"]) / dt, "d_F": s["d_F"],
+               "alpha_F": alpha_E, "new": False}
+        if self.stall:
             e_p, g_p = _lag_factors(U / (self.fit.tau_p * b), dt)
             d_F = s["d_F"] * e_p + _wrap(alpha_E - s["alpha_E"]) * g_p
-            f_st = self.stall(_wrap(alpha_E - d_F), reynolds)[0]
-            e_f = np.exp(-dt * U / (self.fit.tau_f * b))
-            new["d_F"], new["f"] = d_F, f_st + (s["f"] - f_st) * e_f
+            new["d_F"], new["alpha_F"] = d_F, _wrap(alpha_E - d_F)
+            new["f"], new["e_f"] = s["f"], np.exp(-dt * U / (self.fit.tau_f * b))
         self._state = new
         return new
 
@@ -246,8 +252,10 @@ def fit_transfer(k, fit: IndicialFit = WAGNER_FIT):
 
 # ---------------------------------------------------------------------- typical section
 def _thin_airfoil(alpha, reynolds=None):
-    """Flat-plate polar of linear theory: cl = 2 pi alpha, no drag or moment."""
-    return 2 * np.pi * alpha, np.zeros_like(alpha), np.zeros_like(alpha)
+    """Flat-plate polar of linear theory (rows cl = 2 pi alpha, cd = cm = 0)."""
+    alpha = np.asarray(alpha, float)
+    zero = np.zeros_like(alpha)
+    return np.stack([2 * np.pi * alpha, zero, zero], -1)
 
 
 def typical_section_response(speed, mu, a, x_alpha, r2, sigma, periods: float = 40.0,

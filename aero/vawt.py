@@ -19,6 +19,7 @@ from turbines.definition.vawt import straight_circular_straight
 from turbines.registry import Registry
 
 from .polars import PolarTable, ReynoldsPolars
+from .unsteady import UnsteadySections
 
 NU_AIR = 1.5e-5       # kinematic viscosity [m^2/s]
 __all__ = [
@@ -296,10 +297,23 @@ class StreamtubeLoads:
         hi = Ve[i + 1, j] * (1 - wp) + Ve[i + 1, j + 1] * wp
         return lo * (1 - wz) + hi * wz
 
-    def loads(self, wind: float, omega: float, position, rotation, velocity, length, chord):
+    def unsteady_sections(self, model: str, chord) -> UnsteadySections:
+        """The states of one blade's unsteady section aerodynamics (:mod:`aero.unsteady`) for
+        :meth:`loads`: ``model`` 'attached' or 'dynamic-stall', ``chord`` (n,) [m]."""
+        pol = self.rotor.polars
+        table = pol.with_stall() if model == "dynamic-stall" else pol
+        return UnsteadySections(model, np.asarray(chord, float), table.rows,
+                                self.rotor.air_density)
+
+    def loads(self, wind: float, omega: float, position, rotation, velocity, length, chord,
+              angular_velocity=None, sections: UnsteadySections | None = None,
+              t: float = 0.0):
         """Forces (n,3) [N] and moments (n,3) [N m] at the markers (global), for marker
         ``position`` (n,3) [m], section frames ``rotation`` (n,3,3), ``velocity`` (n,3) [m/s],
-        strip ``length`` (n,) [m] and ``chord`` (n,) [m]."""
+        strip ``length`` (n,) [m] and ``chord`` (n,) [m]. With ``sections`` (one blade's
+        :meth:`unsteady_sections`) the section loads are unsteady, advanced to time ``t`` [s]
+        with the markers' ``angular_velocity`` (n,3) [rad/s]; otherwise quasi-steady at the
+        quarter chord."""
         self._induction(float(wind), float(omega))
         rel = np.asarray(position, float) - self.origin
         psi = np.arctan2(rel[:, 1], rel[:, 0])
@@ -311,6 +325,10 @@ class StreamtubeLoads:
         z_a = rotation[:, :, 2]
         u2 = u - (u * z_a).sum(1)[:, None] * z_a              # in the section plane
         W = np.linalg.norm(u2, axis=1)
+        if sections is not None:
+            f, m = sections.loads(t, u2, rotation, np.asarray(angular_velocity, float),
+                                  W * chord / NU_AIR)
+            return f * length[:, None], m * length[:, None]
         alpha = np.arctan2((u2 * y_a).sum(1), -(u2 * x_a).sum(1))
         cl, cd, cm = self.rotor.polars(alpha, W * chord / NU_AIR)
         q = 0.5 * self.rotor.air_density * W**2 * chord

@@ -60,8 +60,10 @@ def build_hawt(config: RunConfig, defn):
                      direction=np.radians(w.direction_deg))
     rotor = RotorGeometry.from_turbine(defn, arcs=model.load_stations.arc)
     coupling = AeroCoupling(model, UnsteadyBEM(rotor, a.inflow, a.bem,
-                                               dynamic_stall=a.dynamic_stall), wind,
-                            midstep=a.midstep, station_blades=a.station_channel_blades)
+                                               dynamic_stall=a.dynamic_stall,
+                                               unsteady=a.unsteady), wind,
+                            midstep=a.midstep, station_blades=a.station_channel_blades,
+                            flow_curvature=a.flow_curvature)
     return model, coupling
 
 
@@ -130,7 +132,8 @@ def build_vawt(config: RunConfig, defn):
                              points={i.group: len(i.arc) for i in model.info})
         return model, TabulatedLoads(model, tables, wind_of(config), a.frame, h, a.midstep)
     return model, StreamtubeCoupling(model, wind_of(config), a.n_slices, a.n_azimuth,
-                                     a.tolerance, a.midstep, a.streamtube_model)
+                                     a.tolerance, a.midstep, a.streamtube_model, a.unsteady,
+                                     a.flow_curvature)
 
 
 def build(config: RunConfig, defn=None):
@@ -163,6 +166,7 @@ def torque_case(config: RunConfig, blade_model: str | None = None, tables=None) 
         blade=blade_model or b.model, wind=config.wind.speed_m_s,
         omega=config.drive.speed(defn.rotor_speed_rpm),
         loads="tables" if config.aero.model == "tabulated" else "streamtube", tables=tables,
+        unsteady=config.aero.unsteady, flow_curvature=config.aero.flow_curvature,
         frame=config.aero.frame, gravity=config.structure.gravity,
         damping=dict(p.blade_damping), mode_damping=b.mode_damping,
         static_order=b.static_order, h=config.time_step_s,

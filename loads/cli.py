@@ -20,6 +20,7 @@ import pandas as pd
 from aero.bem import HIGH_INDUCTION, BEMOptions
 from aero.operating import operating_curve
 from aero.tables import read_load_tables, streamtube_tables
+from aero.unsteady import UNSTEADY_MODELS
 from aero.vawt import STREAMTUBE_MODELS, dms, rotors_from_definition
 from turbines import DefinitionError, list_turbines, load_turbine
 from turbines.structure.bodies import BODY_MODELS, BodyOptions
@@ -349,15 +350,21 @@ def _torque(args) -> int:
                                   "--blades", m)
 
     progress = say(args.quiet)
-    if args.loads == "streamtube" and any(m != "rigid" for m in models):
+    if args.unsteady != "none" and args.loads != "streamtube":
+        raise DefinitionError("unsteady section aerodynamics need live loads (--loads "
+                              "streamtube)", None, "--unsteady", args.unsteady)
+    if args.loads == "streamtube" and args.unsteady == "none" and \
+            any(m != "rigid" for m in models):
         print("warning: flexible blades under live (quasi-steady) streamtube loads do not reach a "
               "periodic response on the X-Rotor (a torsion limit cycle, docs/xrotor.md); "
-              "tabulated loads are the validated path", file=sys.stderr, flush=True)
+              "use --unsteady attached or dynamic-stall, or tabulated loads", file=sys.stderr,
+              flush=True)
     base = RunConfig(
         name="torque", turbine=TurbineRef(args.turbine, args.variant),
         drive=DriveConfig(omega_rad_s=args.omega), wind=WindConfig(speed_m_s=args.wind),
         aero=AeroConfig(model="tabulated" if args.loads == "tables" else "streamtube",
-                        frame=args.frame, table_convention=args.table_convention),
+                        frame=args.frame, table_convention=args.table_convention,
+                        unsteady=args.unsteady),
         procedure=ProcedureConfig(kind="rigid-vs-flexible", max_revolutions=args.max_revolutions,
                                   min_revolutions=min(12, args.max_revolutions),
                                   average_revolutions=min(6, args.max_revolutions)),
@@ -514,6 +521,10 @@ def build_parser() -> argparse.ArgumentParser:
     tq.add_argument("--blades", default="rigid,cms", help="comma-separated: rigid, cms, beam")
     tq.add_argument("--loads", choices=["tables", "streamtube"], default="tables",
                     help="tabulated loads (validated) or live streamtube loads")
+    tq.add_argument("--unsteady", choices=list(UNSTEADY_MODELS.names()), default="none",
+                    help="unsteady section aerodynamics of live loads (--loads streamtube): "
+                         "Wagner lag and apparent mass (attached), and separation dynamics "
+                         "(dynamic-stall)")
     tq.add_argument("--table", help="load-table CSV (default: generated from the streamtube "
                                     "model for this wind and speed)")
     tq.add_argument("--table-convention", choices=["flexrotor", "d26"], default="flexrotor",

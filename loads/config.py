@@ -40,6 +40,7 @@ import pandas as pd
 
 from aero.bem import BEMOptions
 from aero.coupling import INFLOW_MODELS
+from aero.unsteady import UNSTEADY_MODELS
 from aero.vawt import STREAMTUBE_MODELS
 from turbines import resolve
 from turbines.errors import DefinitionError
@@ -132,6 +133,14 @@ class AeroConfig(Config):
     model: str = option("none", choices=COUPLINGS, doc="load source")
     inflow: str = option("oye", choices=INFLOW_MODELS, doc="BEM induction dynamics")
     dynamic_stall: bool = option(False, doc="BEM: Oye dynamic stall")
+    unsteady: str = option("none", choices=UNSTEADY_MODELS,
+                           doc="unsteady section aerodynamics of the live loads (bem, "
+                               "streamtube): none, attached (Wagner lag, apparent mass) or "
+                               "dynamic-stall (and separation dynamics)")
+    flow_curvature: bool = option(False, doc="unsteady: the sections also see the rotor's "
+                                  "rigid rotation (virtual camber of the curved flow; off: "
+                                  "only their motion relative to the turning rotor, as the "
+                                  "streamtube and BEM induction assume)")
     bem: BEMOptions = option(BEMOptions(), doc="BEM physics switches")
     midstep: bool = option(True, doc="evaluate loads at mid-step (all live couplings)")
     station_channel_blades: tuple[int, ...] = option((1,), ge=1,
@@ -154,6 +163,13 @@ class AeroConfig(Config):
         if self.dynamic_stall and self.model != "bem":
             raise DefinitionError("dynamic stall is part of the BEM coupling (model: bem)", None,
                                   "dynamic_stall", self.dynamic_stall)
+        if self.unsteady != "none" and self.model not in ("bem", "streamtube"):
+            raise DefinitionError("unsteady section aerodynamics need live loads (model: bem "
+                                  "or streamtube)", None, "unsteady", self.unsteady)
+        if self.unsteady != "none" and self.dynamic_stall:
+            raise DefinitionError("Oye's dynamic stall and the unsteady section model are "
+                                  "alternatives (unsteady: dynamic-stall contains it)", None,
+                                  "unsteady", self.unsteady)
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,14 @@ class Coupling:
         """Read the states ``lead`` ahead, compute the loads at ``t_eval``, apply them."""
         raise NotImplementedError
 
+    def save_state(self):
+        """The coupling's own states (induction, unsteady aerodynamics) to restore with the
+        model's when a run is repeated from a saved state; None for a stateless coupling."""
+        return None
+
+    def restore_state(self, saved) -> None:
+        """Return to a :meth:`save_state` state."""
+
     def channels(self, model) -> dict:
         """Channel name -> (value, unit) of the last update."""
         return {}

@@ -49,8 +49,10 @@ class AeroCoupling(Coupling):
     ])
 
     def __init__(self, model: TurbineModel, aero: UnsteadyBEM, wind: WindField,
-                 midstep: bool = True, station_blades: tuple = (1,)):
+                 midstep: bool = True, station_blades: tuple = (1,),
+                 flow_curvature: bool = False):
         super().__init__(midstep)
+        self.flow_curvature = flow_curvature
         self.model, self.aero, self.wind = model, aero, wind
         bad = [b for b in station_blades if not (isinstance(b, int) and 1 <= b <= model.n_blades)]
         if bad:
@@ -64,11 +66,20 @@ class AeroCoupling(Coupling):
         pos, rot, vel = st.position, st.rotation, st.velocity
         axis = model.shaft_axis
         hub = model.hub_position()
+        # without flow curvature the sections see their rotation relative to the rotor
+        omega = st.angular_velocity if self.flow_curvature else \
+            st.angular_velocity - model.rotor_speed() * axis
         f, m = self.aero.loads(t_eval, self.wind.velocity(pos, t_eval), pos, rot, vel, hub,
-                               axis, self.wind.hub_speed(t_eval))
+                               axis, self.wind.hub_speed(t_eval), omega)
         model.apply_blade_loads(f, m, lead)
         self.forces, self.moments, self.positions = f, m, pos
         self.hub, self.axis, self.time = hub, axis, t_eval
+
+    def save_state(self):
+        return self.aero.save_state()
+
+    def restore_state(self, saved) -> None:
+        self.aero.restore_state(saved)
 
     def channels(self, model: TurbineModel) -> dict:
         """Aerodynamic channels: rotor thrust and torque (about the shaft: moments of the
@@ -100,7 +111,8 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
                 rotor_speed_rpm: float = 10.0, pitch_deg: float = 0.0,
                 blade: BodyOptions = BodyOptions(model="cms"),
                 tower: BodyOptions | None = BodyOptions(model="cms"), gravity: bool = True,
-                inflow: str = "oye", dynamic_stall: bool = False, duration: float = 60.0,
+                inflow: str = "oye", dynamic_stall: bool = False, unsteady: str = "none",
+                duration: float = 60.0,
                 h: float = 0.02, ramp_s: float = 0.0, bem: BEMOptions = BEMOptions(),
                 output_dt: float | None = None, midstep_loads: bool = True,
                 station_channel_blades: tuple = (1,)) -> RunConfig:
@@ -116,7 +128,8 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
                           pitch_deg=pitch_deg),
         wind=WindConfig(kind="shear" if shear else "uniform", speed_m_s=wind_speed,
                         shear_exponent=shear, direction_deg=wind_direction_deg),
-        aero=AeroConfig(model="bem", inflow=inflow, dynamic_stall=dynamic_stall, bem=bem,
+        aero=AeroConfig(model="bem", inflow=inflow, dynamic_stall=dynamic_stall,
+                        unsteady=unsteady, bem=bem,
                         midstep=midstep_loads, station_channel_blades=station_channel_blades),
         outputs=OutputConfig(dt_s=output_dt), duration_s=duration, time_step_s=h)
 

@@ -33,6 +33,7 @@ import numpy as np
 import pandas as pd
 
 from aero.tables import LoadTables, streamtube_tables
+from aero.unsteady import UNSTEADY_MODELS
 from turbines import load_turbine
 from turbines.errors import DefinitionError
 from turbines.structure.bodies import BodyOptions
@@ -70,6 +71,9 @@ class TorqueCase(Config):
     loads: str = option("tables", choices=("tables", "streamtube"))
     tables: Any = option(None, doc="LoadTables (default: generated from the streamtube model)")
     frame: str = option("deformed", choices=("deformed", "undeformed"))
+    unsteady: str = option("none", choices=UNSTEADY_MODELS,
+                           doc="unsteady section aerodynamics of live streamtube loads")
+    flow_curvature: bool = option(False, doc="unsteady: sections see the rotor's rotation")
     gravity: bool = option(True)
     damping: Mapping[str, float] = option(factory=lambda: dict(XROTOR_DAMPING), ge=0.0, lt=1.0)
     mode_damping: tuple[float, ...] = option((), ge=0.0, lt=1.0)
@@ -94,6 +98,9 @@ class TorqueCase(Config):
         if self.min_revolutions < self.average_revolutions:
             raise DefinitionError("must be >= average_revolutions", None, "min_revolutions",
                                   self.min_revolutions)
+        if self.unsteady != "none" and self.loads != "streamtube":
+            raise DefinitionError("unsteady section aerodynamics need live loads (loads: "
+                                  "streamtube)", None, "unsteady", self.unsteady)
         if self.tables is not None and not isinstance(self.tables, LoadTables):
             raise DefinitionError("expected LoadTables", None, "tables", type(self.tables))
 
@@ -196,7 +203,7 @@ def _build(case: TorqueCase, h: float | None = None):
         tables = streamtube_tables(defn, [case.wind], case.omega,
                                    points={i.group: len(i.arc) for i in model.info})
     coupling = make_coupling(model, case.loads, case.wind, tables, case.frame,
-                             case.h if h is None else h)
+                             case.h if h is None else h, case.unsteady, case.flow_curvature)
     return defn, model, coupling
 
 
@@ -271,6 +278,7 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         return result
     # 3. free runs with a constant resistant torque, secant on the mean speed
     saved = model.save_state()
+    saved_aero = coupling.save_state()
     n_rec = len(model._records)
     J = float(rotor_mass_properties(defn).loc["rotor", "Izz_kgm2"])
     n_free = int(np.ceil(1.02 * case.free_revolutions * n_rev))   # at least that many turns
@@ -279,14 +287,16 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     free_df = None
     for it in range(case.max_iterations):
         model.restore_state(saved)
+        coupling.restore_state(saved_aero)
         model.release(Q)
         step.reset()
         status = run(T_free)
         w_mean = step.w_int / T_free
         err = w_mean - case.omega
         trials.append((Q, w_mean, step.w_max - step.w_min))
-        say(f"{case.blade}: free run {it + 1}/{case.max_iterations} (at most): torque {Q / 1e3:.1f} kN m, mean speed "
-            f"{w_mean:.5f} rad/s ({100 * err / case.omega:+.3f} %)")
+        say(f"{case.blade}: free run {it + 1}/{case.max_iterations} (at most): torque "
+            f"{Q / 1e3:.1f} kN m, mean speed {w_mean:.5f} rad/s "
+            f"({100 * err / case.omega:+.3f} %)")
         free_df = model.results().iloc[n_rec:].reset_index(drop=True)
         if status != "completed" or abs(err) <= case.speed_tol * case.omega:
             break

@@ -119,13 +119,19 @@ class StreamtubeCoupling(Coupling):
     """
 
     def __init__(self, model: VawtModel, wind, n_slices: int = 40, n_azimuth: int = 36,
-                 tolerance: float = 0.005, midstep: bool = True, streamtube_model: str = "dms"):
+                 tolerance: float = 0.005, midstep: bool = True, streamtube_model: str = "dms",
+                 unsteady: str = "none", flow_curvature: bool = False):
         super().__init__(midstep)
+        self.flow_curvature = flow_curvature
         self.model = model
         self.wind = _wind_of(wind)
         rotors = rotors_from_definition(model.defn, n_slices)
         self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance, model=streamtube_model)
                       for g, r in zip(model.defn.groups, rotors)}
+        # unsteady section states, one set per blade (aero.unsteady)
+        self.unsteady = unsteady
+        self.sections = None if unsteady == "none" else [
+            self.loads[i.group].unsteady_sections(unsteady, i.chord) for i in model.info]
         self.forces = self.moments = None
 
     def update(self, model: VawtModel, t_eval: float, lead: float) -> None:
@@ -137,22 +143,37 @@ class StreamtubeCoupling(Coupling):
         ref = max(model.omega_ref, 1e-6)
         omega_ind = max(round(omega / (0.01 * ref)) * 0.01 * ref, 0.01 * ref)
         forces, moments = [], []
-        for info, st in zip(model.info, model.blade_states(lead)):
-            f, m = self.loads[info.group].loads(wind, omega_ind, st.position, st.rotation,
-                                                st.velocity, info.length, info.chord)
+        # without flow curvature the sections see their rotation relative to the rotor
+        spin = np.array([0.0, 0.0, 0.0 if self.flow_curvature else model.rotor_speed()])
+        for k, (info, st) in enumerate(zip(model.info, model.blade_states(lead))):
+            f, m = self.loads[info.group].loads(
+                wind, omega_ind, st.position, st.rotation, st.velocity, info.length,
+                info.chord, st.angular_velocity - spin,
+                None if self.sections is None else self.sections[k], t_eval)
             forces.append(f)
             moments.append(m)
         model.apply_blade_loads(forces, moments, lead)
         self.forces, self.moments = forces, moments
 
 
+    def save_state(self):
+        return None if self.sections is None else [s.save_state() for s in self.sections]
+
+    def restore_state(self, saved) -> None:
+        if self.sections is not None:
+            for s, v in zip(self.sections, saved):
+                s.restore_state(v)
+
+
 def make_coupling(model: VawtModel, source: str, wind, tables: LoadTables | None = None,
-                  frame: str = "deformed", h: float = 0.0) -> Callable:
-    """The pre-step update for ``source`` = 'tables' (needs ``tables``) or 'streamtube'."""
+                  frame: str = "deformed", h: float = 0.0, unsteady: str = "none",
+                  flow_curvature: bool = False) -> Callable:
+    """The pre-step update for ``source`` = 'tables' (needs ``tables``) or 'streamtube'
+    (``unsteady``: its section model, :mod:`aero.unsteady`)."""
     if source == "tables":
         if tables is None:
             raise ValueError("tabulated loads need a LoadTables object")
         return TabulatedLoads(model, tables, wind, frame, h)
     if source == "streamtube":
-        return StreamtubeCoupling(model, wind)
+        return StreamtubeCoupling(model, wind, unsteady=unsteady, flow_curvature=flow_curvature)
     raise ValueError(f"unknown load source {source!r}; choose 'tables' or 'streamtube'")

@@ -19,7 +19,7 @@ def exact_C(k):
 
 
 def flat_plate(alpha, reynolds=None):
-    return 2 * np.pi * alpha, np.zeros_like(alpha), np.zeros_like(alpha)
+    return np.stack([2 * np.pi * alpha, 0 * alpha, 0 * alpha], -1)
 
 
 def section_inputs(h_dot, alpha, alpha_dot, U, a):
@@ -191,13 +191,12 @@ def naca0018():
 
 def pitching_loop(mean_deg, amp_deg, k, periods=4, steps=400, model="dynamic-stall"):
     pol = naca0018()
-    stall = pol.stall_tables()
     U, c = 40.0, 1.0
     re = np.array([U * c / 1.5e-5])
     w = 2 * k * U / c
     T = 2 * np.pi / w
     dt = T / steps
-    sec = UnsteadySections(model, np.array([c]), pol, stall, apparent_mass=False)
+    sec = UnsteadySections(model, np.array([c]), pol.with_stall().rows, apparent_mass=False)
     cl, al = [], []
     for i in range(periods * steps + 1):
         t = i * dt
@@ -231,7 +230,7 @@ def test_dynamic_stall_reduces_to_the_static_polar_for_slow_motion():
 def test_dynamic_stall_bounded_through_reversed_flow():
     """A section swinging through 180 deg (the trailing edge ahead) stays bounded by the
     static polar's extremes, without jumps at the wrap of the angle."""
-    al, cl, pol, re = pitching_loop(180.0, 40.0, k=0.05)
+    _, cl, pol, re = pitching_loop(180.0, 40.0, k=0.05)
     grid = pol(np.radians(np.linspace(-180, 180, 1441)), re[0])[0]
     assert np.all(np.isfinite(cl))
     assert cl.max() <= grid.max() + 0.05 and cl.min() >= grid.min() - 0.05
@@ -242,7 +241,7 @@ def test_attached_model_steady_equals_the_static_polar():
     """In a steady flow without rotation the unsteady model is the quasi-steady one."""
     pol = naca0018()
     re = np.full(5, 2e6)
-    sec = UnsteadySections("dynamic-stall", np.full(5, 1.0), pol, pol.stall_tables())
+    sec = UnsteadySections("dynamic-stall", np.full(5, 1.0), pol.with_stall().rows)
     alpha = np.radians([-8.0, 0.0, 5.0, 14.0, 60.0])
     u = np.stack([-30 * np.cos(alpha), 30 * np.sin(alpha), 0 * alpha], -1)
     frames = np.broadcast_to(np.eye(3), (5, 3, 3))
