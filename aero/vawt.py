@@ -238,6 +238,61 @@ def dms(rotor: VawtRotor, wind: float, omega: float, n_azimuth: int = 36,
                      tsr=float(omega * r_max / wind), torque_psi=torque_psi)
 
 
+def dms_unsteady(rotor: VawtRotor, wind: float, omega: float, model: str = "dynamic-stall",
+                 n_azimuth: int = 36, revolutions: int = 4, steps_per_revolution: int = 360,
+                 flow_curvature: bool = False) -> dict:
+    """Rotor loads of the double-multiple streamtube induction with unsteady section
+    aerodynamics (:mod:`aero.unsteady`, ``model`` 'attached' or 'dynamic-stall').
+
+    The induction is the quasi-steady :func:`dms` solution (not re-balanced with the unsteady
+    forces); every slice is one section marched through ``revolutions`` revolutions of its
+    relative-flow history at constant ``omega`` [rad/s]; the last revolution gives the loads.
+    Section axes in the (chord, normal) plane of :func:`_blade_element` (pitch included);
+    ``flow_curvature`` adds the rotor's rotation to the sections' (the virtual camber).
+    Returns torque [N m], power [W], cp, tsr, and per azimuth ``psi`` [rad] the one-blade
+    torque ``torque_psi`` [N m] and the angles of attack ``alpha`` (slices, azimuths) [rad].
+    """
+    qs = dms(rotor, wind, omega, n_azimuth)
+    psi_grid = np.mod(qs.psi, 2 * np.pi)
+    order = np.argsort(psi_grid)
+    pg = np.concatenate([[psi_grid[order][-1] - 2 * np.pi], psi_grid[order],
+                         [psi_grid[order][0] + 2 * np.pi]])
+    Vg = qs.induced[:, order]
+    Vg = np.concatenate([Vg[:, -1:], Vg, Vg[:, :1]], axis=1)
+    n = len(rotor.z)
+    r, delta, p = rotor.radius, rotor.inclination, rotor.pitch
+    zero = np.zeros(n)
+    # right-handed section axes in the basis (chord direction e_psi, normal n, e_psi x n)
+    x_c = np.stack([np.cos(p), np.sin(p), zero], -1)
+    y_c = np.stack([-np.sin(p), np.cos(p), zero], -1)
+    frames = np.stack([x_c, y_c, np.broadcast_to([0.0, 0.0, 1.0], (n, 3))], axis=-1)
+    # e_z . (e_psi x n) = -cos(delta): the rotor's spin about the section's z axis
+    spin = np.stack([zero, zero, -omega * np.cos(delta) * flow_curvature], -1)
+    pol = rotor.polars.with_stall() if model == "dynamic-stall" else rotor.polars
+    sec = UnsteadySections(model, rotor.chord, pol.rows, rotor.air_density)
+    dpsi = 2 * np.pi / steps_per_revolution
+    per_h = rotor.dz / np.cos(delta)
+    psi_out, torque_psi, alpha = [], [], []
+    for k in range(revolutions * steps_per_revolution):
+        psi = k * dpsi
+        V = np.array([np.interp(np.mod(psi, 2 * np.pi), pg, Vg[i]) for i in range(n)])
+        w_c = -V * np.sin(psi) - omega * r
+        w_n = V * np.cos(psi) * np.cos(delta)
+        u = np.stack([w_c, w_n, zero], -1)
+        W = np.hypot(w_c, w_n)
+        f, m = sec.loads(psi / max(omega, 1e-9), u, frames, spin, W * rotor.chord / NU_AIR)
+        if k >= (revolutions - 1) * steps_per_revolution:
+            # moment about e_psi x n = -s: the nose-up couple; DMS's Ms is about +s
+            torque_psi.append(((r * f[:, 0] - m[:, 2] * np.cos(delta)) * per_h).sum())
+            psi_out.append(np.mod(psi, 2 * np.pi))
+            alpha.append(sec.flow.alpha_qc)
+    torque = rotor.blades * float(np.mean(torque_psi))
+    q = 0.5 * rotor.air_density * wind**2 * rotor.swept_area
+    return {"torque": torque, "power": torque * omega, "cp": torque * omega / (q * wind),
+            "tsr": float(omega * rotor.radius.max() / wind), "psi": np.array(psi_out),
+            "torque_psi": np.array(torque_psi), "alpha": np.array(alpha).T}
+
+
 #: streamtube models: name -> solver(rotor, wind, omega, n_azimuth) -> DMSResult
 STREAMTUBE_MODELS = Registry("streamtube model")
 STREAMTUBE_MODELS.register("dms", dms, "double-multiple streamtube (Paraschivoiu)")

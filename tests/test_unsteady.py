@@ -80,6 +80,17 @@ def test_circulatory_lift_follows_theodorsen(k, motion):
     assert np.allclose(lift, 2 * np.pi * ae, atol=2e-3 * np.abs(2 * np.pi * ae).max())
 
 
+@pytest.mark.parametrize("k", [0.03, 0.1, 0.3])
+def test_plunge_thrust_is_garricks(k):
+    """The chordwise (leading-edge suction) force of a plunging flat plate: Garrick's exact
+    linear result, mean thrust coefficient pi |C(k)|^2 (k h0 / b)^2 (per q c). A VAWT blade's
+    driving force is this suction in the oscillating cross-flow, so the lag lowers it."""
+    h0 = 0.02
+    w, rec = drive("attached", k, h0, 0.0)
+    thrust = np.mean([r[2][0] for r in rec]) / (0.5 * 1.0 * 1.0**2 * 2.0)   # q c, U = b = 1
+    assert thrust == pytest.approx(np.pi * abs(exact_C(k))**2 * (k * h0)**2, rel=0.03)
+
+
 def wagner_exact(s, K=200.0):
     """phi(s) = 1 + (2/pi) int_0^inf (F(k) - 1) / k sin(k s) dk, F = Re C(k); beyond K the
     integrand is -sin(k s) / (2 k) (F -> 1/2, within 1e-6 at K = 200): its integral is
@@ -254,3 +265,24 @@ def test_attached_model_steady_equals_the_static_polar():
     e_l = np.cross(e_d, [0, 0, 1.0])
     assert np.allclose(f, q * (cl[:, None] * e_l + cd[:, None] * e_d), rtol=1e-9)
     assert np.allclose(m[:, 2], q * cm, rtol=1e-9)
+
+
+def test_dms_with_unsteady_sections_tends_to_quasi_steady_for_small_chords():
+    """The unsteady model's lag scales with the reduced frequency c / (2 r): on the SNL 17 m
+    rotor with the chord shrunk 20-fold the unsteady streamtube torque is the quasi-steady one
+    within 1 %; at the real chord (c / 2R = 0.036) the attached-flow lag lowers it (the
+    tangential force is the suction of the lagging effective angle; docs/aero-vawt.md)."""
+    import dataclasses
+
+    from aero.vawt import dms, dms_unsteady, rotors_from_definition
+    d = load_turbine("snl-17m")
+    rot = rotors_from_definition(d, 20)[0]
+    om = d.rotor_speed_rpm * np.pi / 30
+    V = om * d.max_radius_m / 5.0
+    small = dataclasses.replace(rot, chord=rot.chord * 0.05)
+    qs = dms(small, V, om).torque
+    un = dms_unsteady(small, V, om, "attached", revolutions=3)["torque"]
+    assert un == pytest.approx(qs, rel=0.01)
+    full_qs = dms(rot, V, om).torque
+    full = dms_unsteady(rot, V, om, "attached", revolutions=3, steps_per_revolution=180)
+    assert 0.7 * full_qs < full["torque"] < 0.95 * full_qs
