@@ -128,10 +128,19 @@ class StreamtubeCoupling(Coupling):
         rotors = rotors_from_definition(model.defn, n_slices)
         self.loads = {g.name: StreamtubeLoads(r, n_azimuth, tolerance, model=streamtube_model)
                       for g, r in zip(model.defn.groups, rotors)}
-        # unsteady section states, one set per blade (aero.unsteady)
+        # per blade group (definition order, as the model's group arrays): name, load points
+        # per blade, strip lengths and chords of all its blades (flattened), and the unsteady
+        # section states of the group (aero.unsteady; None when quasi-steady)
         self.unsteady = unsteady
-        self.sections = None if unsteady == "none" else [
-            self.loads[i.group].unsteady_sections(unsteady, i.chord) for i in model.info]
+        self._groups = []
+        for idx in model._group_index:
+            infos = [model.info[k] for k in idx]
+            length = np.concatenate([i.length for i in infos])
+            chord = np.concatenate([i.chord for i in infos])
+            sec = None if unsteady == "none" else \
+                self.loads[infos[0].group].unsteady_sections(unsteady, chord)
+            self._groups.append((infos[0].group, len(infos[0].arc), length, chord, sec))
+        self.sections = None if unsteady == "none" else [g[4] for g in self._groups]
         self.forces = self.moments = None
 
     def update(self, model: VawtModel, t_eval: float, lead: float) -> None:
@@ -142,19 +151,26 @@ class StreamtubeCoupling(Coupling):
         # each marker always uses the actual speed
         ref = max(model.omega_ref, 1e-6)
         omega_ind = max(round(omega / (0.01 * ref)) * 0.01 * ref, 0.01 * ref)
-        forces, moments = [], []
         # without flow curvature the sections see their rotation relative to the rotor
         spin = np.array([0.0, 0.0, 0.0 if self.flow_curvature else model.rotor_speed()])
-        for k, (info, st) in enumerate(zip(model.info, model.blade_states(lead))):
-            f, m = self.loads[info.group].loads(
-                wind, omega_ind, st.position, st.rotation, st.velocity, info.length,
-                info.chord, st.angular_velocity - spin,
-                None if self.sections is None else self.sections[k], t_eval)
-            forces.append(f)
-            moments.append(m)
-        model.apply_blade_loads(forces, moments, lead)
+        forces, moments = [], []
+        # one call per blade group, its blades' load points stacked
+        for (name, n, length, chord, sec), st in zip(self._groups,
+                                                     model.group_states(True, lead)):
+            B = st.position.shape[0]
+            f, m = self.loads[name].loads(
+                wind, omega_ind, st.position[:, :n].reshape(-1, 3),
+                st.rotation[:, :n].reshape(-1, 3, 3), st.velocity[:, :n].reshape(-1, 3),
+                length, chord, (st.angular_velocity[:, :n] - spin).reshape(-1, 3), sec, t_eval)
+            forces.append(f.reshape(B, n, 3))
+            moments.append(m.reshape(B, n, 3))
+        model.apply_group_loads(forces, moments, lead)
         self.forces, self.moments = forces, moments
 
+    @property
+    def blade_forces(self) -> list:
+        """The last forces per blade (n, 3) [N], in the order of the model's ``info``."""
+        return [f for group in self.forces for f in group]
 
     def save_state(self):
         return None if self.sections is None else [s.save_state() for s in self.sections]

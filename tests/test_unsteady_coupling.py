@@ -46,10 +46,10 @@ def test_three_quarter_chord_angle_on_the_turning_rotor(flow_curvature):
     defn, model, coupling = _rigid_xrotor("attached", flow_curvature)
     model.run(0.4, h=0.04, on_step=coupling)
     omega = model.rotor_speed()
-    for info, sec in zip(model.info, coupling.sections):
+    for group, sec in zip(defn.groups, coupling.sections):     # one set per blade group
         fl = sec.flow
-        group = next(g for g in defn.groups if g.name == info.group)
-        shift = 0.5 * info.chord * omega * np.cos(group.inclination_rad) * flow_curvature
+        chord = np.concatenate([i.chord for i in model.info if i.group == group.name])
+        shift = 0.5 * chord * omega * np.cos(group.inclination_rad) * flow_curvature
         W = fl.speed
         expected = np.arctan2(W * np.sin(fl.alpha_qc) + shift, W * np.cos(fl.alpha_qc))
         assert np.allclose(fl.alpha_34, expected, atol=1e-5)      # the shift: ~0.1 rad
