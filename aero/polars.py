@@ -167,17 +167,25 @@ class StationPolars:
         return StationPolars(np.concatenate(
             [self.data[:, :3], stall_grid(self.data[:, 0, :], alpha_range_deg)[0]], axis=1))
 
-    def rows(self, alpha: np.ndarray, reynolds=None) -> np.ndarray:
-        """Every tabulated row at ``alpha`` (..., n): array (..., n, rows). ``reynolds`` is
-        ignored (one table per station)."""
-        alpha = np.asarray(alpha, float)
-        wrapped = (alpha + np.pi) % (2 * np.pi) - np.pi
-        x = (wrapped - self._a0) / self._da
-        i = np.clip(np.floor(x).astype(int), 0, self._ng - 2)
-        w = (x - i)[..., None]
+    def rows(self, alpha: np.ndarray, reynolds=None, alpha_f=None):
+        """Every tabulated row at ``alpha`` (..., n): array (..., n, rows); with ``alpha_f``
+        (tables of :meth:`with_stall`) also f_st at ``alpha_f``: (rows, f_st). ``reynolds``
+        is ignored (one table per station)."""
+        g = getattr(self, "_rows_data", None)
+        if g is None:                   # (station, angle, row): contiguous gathers
+            g = self._rows_data = np.ascontiguousarray(self.data.transpose(0, 2, 1))
         rows = np.arange(self.n)
-        lo = self.data[rows, :, i]
-        return lo + (self.data[rows, :, i + 1] - lo) * w
+
+        def at(a, table):
+            x = (((np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi) - self._a0) / self._da
+            i = np.minimum(x.astype(int), self._ng - 2)    # x >= 0: truncation is the floor
+            w = x - i
+            if table.ndim == 3:
+                w = w[..., None]
+            lo = table[rows, i]
+            return lo + (table[rows, i + 1] - lo) * w
+        out = at(alpha, g)
+        return out if alpha_f is None else (out, at(alpha_f, g[..., 3]))
 
     def __call__(self, alpha: np.ndarray):
         """cl, cd, cm at ``alpha`` [rad] of shape (..., n): the last axis is the station."""
@@ -330,23 +338,40 @@ class ReynoldsPolars:
             alpha_range_deg)._grid], axis=1)
         return out
 
-    def rows(self, alpha, reynolds) -> np.ndarray:
-        """Every tabulated row at (alpha, Re): array (..., rows)."""
-        alpha = np.asarray(alpha, float)
-        lr = np.log(np.clip(np.asarray(reynolds, float), self.reynolds[0], self.reynolds[-1]))
-        alpha, lr = np.broadcast_arrays(alpha, lr)
-        x = (((alpha + np.pi) % (2 * np.pi) - np.pi) - self._a0) / self._da
-        i = np.clip(np.floor(x).astype(int), 0, self._grid.shape[2] - 2)
-        wa = (x - i)[..., None]
-        g = self._grid
+    def rows(self, alpha, reynolds, alpha_f=None):
+        """Every tabulated row at (alpha, Re): array (..., rows). With ``alpha_f`` (tables of
+        :meth:`with_stall`), also the separation function f_st at (alpha_f, Re): returns
+        (rows, f_st). The per-step lookup of the unsteady model, on a flat (table x angle,
+        row) copy of the grid and with the Reynolds weights computed once."""
+        flat = getattr(self, "_flat", None)
+        ng = self._grid.shape[2]
+        if flat is None or flat.shape[1] != self._grid.shape[1]:
+            flat = self._flat = np.ascontiguousarray(
+                self._grid.transpose(0, 2, 1).reshape(-1, self._grid.shape[1]))
+            self._flat_f = np.ascontiguousarray(flat[:, 3]) if flat.shape[1] > 3 else None
+        re = np.asarray(reynolds, float)
+        lr = np.log(np.minimum(np.maximum(re, self.reynolds[0]), self.reynolds[-1]))
         if len(self._log) == 1:
-            lo = g[0, :, i]
-            return lo + (g[0, :, i + 1] - lo) * wa
-        j = np.clip(np.searchsorted(self._log, lr, side="right") - 1, 0, len(self._log) - 2)
-        wr = ((lr - self._log[j]) / (self._log[j + 1] - self._log[j]))[..., None]
-        lo_re = g[j, :, i] + (g[j, :, i + 1] - g[j, :, i]) * wa
-        hi_re = g[j + 1, :, i] + (g[j + 1, :, i + 1] - g[j + 1, :, i]) * wa
-        return lo_re + (hi_re - lo_re) * wr
+            base, wr = 0, np.zeros_like(lr)
+            step = 0
+        else:
+            j = np.minimum(np.searchsorted(self._log, lr, side="right") - 1, len(self._log) - 2)
+            j = np.maximum(j, 0)
+            wr = (lr - self._log[j]) / (self._log[j + 1] - self._log[j])
+            base, step = j * ng, ng
+
+        def at(a, table, wr):
+            x = (((np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi) - self._a0) / self._da
+            i = np.minimum(x.astype(int), ng - 2)            # x >= 0: truncation is the floor
+            k = base + i
+            wa = x - i
+            if table.ndim == 2:
+                wa, wr = wa[..., None], wr[..., None]
+            a0, a1, b0, b1 = table[k], table[k + 1], table[k + step], table[k + step + 1]
+            lo = a0 + (a1 - a0) * wa
+            return lo + (b0 + (b1 - b0) * wa - lo) * wr
+        out = at(alpha, flat, wr)
+        return out if alpha_f is None else (out, at(alpha_f, self._flat_f, wr))
 
     def __call__(self, alpha, reynolds):
         alpha = np.asarray(alpha, float)

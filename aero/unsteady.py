@@ -50,7 +50,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turbines.definition.frames import cross_rows
 from turbines.registry import Registry
 
 #: unsteady section models (the run configuration's ``aero.unsteady``)
@@ -121,8 +120,10 @@ class UnsteadySections:
         Chord of each section (any shape S; the inputs of :meth:`loads` have shape S (+ (3,)).
     polars : callable
         ``polars(alpha, reynolds) -> array (S, rows)``: the static cl, cd, cm, and for
-        'dynamic-stall' also f_st, cl_inv, cl_fs (:func:`aero.polars.stall_grid`), e.g. the
-        ``rows`` method of :meth:`aero.polars.ReynoldsPolars.with_stall`.
+        'dynamic-stall' also f_st, cl_inv, cl_fs (:func:`aero.polars.stall_grid`), called
+        as ``polars(alpha, reynolds, alpha_f) -> (rows, f_st at alpha_f)``: the ``rows``
+        method of :meth:`aero.polars.ReynoldsPolars.with_stall` or
+        :meth:`aero.polars.StationPolars.with_stall`.
     air_density : float [kg/m^3]
     fit : IndicialFit
     apparent_mass : bool
@@ -167,22 +168,19 @@ class UnsteadySections:
         c = self.chord
         b = 0.5 * c
         x_c, y_c, z_c = frames[..., :, 0], frames[..., :, 1], frames[..., :, 2]
-        w_x = cross_rows(omega, x_c)
-
-        def dot(a, e):
-            return (a * e).sum(-1)
-        ux, uy = dot(u_qc, x_c), dot(u_qc, y_c)
-        wxx, wxy = dot(w_x, x_c), dot(w_x, y_c)
+        ux, uy = (u_qc * x_c).sum(-1), (u_qc * y_c).sum(-1)
+        # the section's rotation moves a point a distance d behind the quarter chord (towards
+        # the trailing edge) by d omega x (-x_c), whose normal component is -d omega_z:
+        # the air relative to it gains +d omega_z along y_c, nothing along x_c
+        pitch_rate = (omega * z_c).sum(-1)
         alpha_qc = np.arctan2(uy, -ux)
-        alpha_34 = np.arctan2(uy + 0.5 * c * wxy, -(ux + 0.5 * c * wxx))
+        alpha_34 = np.arctan2(uy + 0.5 * c * pitch_rate, -ux)
         speed = np.sqrt(ux * ux + uy * uy)
-        w_mid, u_chord = uy + 0.25 * c * wxy, -(ux + 0.25 * c * wxx)
-        pitch_rate = dot(omega, z_c)
+        w_mid = uy + 0.25 * c * pitch_rate
         st = self._advance(t, alpha_34, speed, w_mid, pitch_rate, b, reynolds)
         alpha_E = st["alpha_E"]
         if self.stall:
-            both = self.polars(np.stack([alpha_E, st["alpha_F"]]), reynolds)
-            rows, f_st_F = both[0], both[1][..., 3]
+            rows, f_st_F = self.polars(alpha_E, reynolds, st["alpha_F"])
             f = st["f"] if st["new"] else f_st_F + (st["f"] - f_st_F) * st["e_f"]
             st["f"] = f
             cl = f * rows[..., 4] + (1 - f) * rows[..., 5]
@@ -190,21 +188,22 @@ class UnsteadySections:
             rows = self.polars(alpha_E, reynolds)
             cl = rows[..., 0]
         cd, cm = rows[..., 1] + _wrap(alpha_34 - alpha_E) * cl, rows[..., 2]
-        q = 0.5 * self.rho * speed**2 * c
-        e_d = u_qc / np.maximum(speed, 1e-12)[..., None]
-        e_l = cross_rows(e_d, z_c)
-        force = (q * cl)[..., None] * e_l + (q * cd)[..., None] * e_d
-        moment = q * c * cm
+        # lift along e_d x z_c, drag along e_d = u / W: in section axes (x_c, y_c)
+        qw = 0.5 * self.rho * speed * c                 # q c / W
+        fx = qw * (cl * uy + cd * ux)
+        fy = qw * (cd * uy - cl * ux)
+        moment = qw * speed * c * cm
         lift_am = moment_am = np.zeros_like(speed)
         if self.apparent_mass:
             lift_am = np.pi * self.rho * b**2 * st["w_rate"]
-            moment_am = -np.pi * self.rho * b**3 * (0.5 * u_chord * pitch_rate
+            # the chordwise flow speed at mid-chord is -ux (rotation adds nothing along x_c)
+            moment_am = -np.pi * self.rho * b**3 * (-0.5 * ux * pitch_rate
                                                     + 0.125 * b * st["pitch_acc"])
-            force = force + lift_am[..., None] * y_c
+            fy = fy + lift_am
             moment = moment - 0.25 * c * lift_am + moment_am   # l1 acts at mid-chord
         self.flow = SectionFlow(alpha_qc, alpha_34, alpha_E, st.get("f"), cl, cd, cm, speed,
                                 lift_am, moment_am)
-        return force, moment[..., None] * z_c
+        return fx[..., None] * x_c + fy[..., None] * y_c, moment[..., None] * z_c
 
     def _advance(self, t, alpha_34, speed, w_mid, pitch_rate, b, reynolds):
         """The lag states at ``t``; the separation point's update needs f_st(alpha_F) and is

@@ -29,27 +29,31 @@ TURBINES = {
 MODELS = ("none", "attached", "dynamic-stall")
 
 
-def cost(case: dict, unsteady: str, h: float, steps: int, repeats: int) -> float:
-    """Best wall time per coupling update [s]."""
-    data = {**case, "aero": {**case["aero"], "unsteady": unsteady}}
-    model, coupling = build(config_from_dict(data))
-    model.step_size = h
-    best = float("inf")
+def costs(case: dict, h: float, steps: int, repeats: int) -> dict:
+    """Best wall time per coupling update [s] of every model in :data:`MODELS`; the models
+    are timed in turn within each repeat, so that the machine's drifts hit them alike."""
+    built = {}
+    for u in MODELS:
+        model, coupling = build(config_from_dict({**case, "aero": {**case["aero"],
+                                                                   "unsteady": u}}))
+        model.step_size = h
+        built[u] = (model, coupling)
+    best = dict.fromkeys(MODELS, float("inf"))
     for r in range(repeats):
-        t0 = time.perf_counter()
-        for i in range(steps):
-            coupling(model, (r * steps + i + 1) * h)
-        best = min(best, (time.perf_counter() - t0) / steps)
+        for u, (model, coupling) in built.items():
+            t0 = time.perf_counter()
+            for i in range(steps):
+                coupling(model, (r * steps + i + 1) * h)
+            best[u] = min(best[u], (time.perf_counter() - t0) / steps)
     return best
 
 
-def main(steps: int = 300, repeats: int = 3, as_json: bool = False):
+def main(steps: int = 200, repeats: int = 7, as_json: bool = False):
     rows = []
     for name, (case, h) in TURBINES.items():
-        base = None
-        for u in MODELS:
-            c = cost(case, u, h, steps, repeats)
-            base = base or c
+        best = costs(case, h, steps, repeats)
+        base = best["none"]
+        for u, c in best.items():
             rows.append({"turbine": name, "unsteady": u, "us_per_update": 1e6 * c,
                          "ratio_to_none": c / base, "coupling_sim_s_per_wall_s": h / c})
     if as_json:
