@@ -1,20 +1,31 @@
-"""Batches of load cases on a local process pool or an existing Dask distributed cluster.
+"""Batches of load cases on local processes or an existing Dask distributed cluster.
 
 Each case runs in its own process (Exudyn systems are not shared) and writes into
-``<out>/<case name>/`` (:func:`loads.runner.run_case`). A case that raises is recorded with its
-error and does not stop the others; a case whose ``summary.json`` says ``completed`` is skipped
-when the batch runs again. The batch table (one row per case: status, wall time, the mean of
-the main channels and the procedure results) is written as ``batch.csv`` and
-``batch.parquet``.
+``<out>/<case name>/`` (:func:`loads.runner.run_case`). Locally every case gets a fresh
+process, single-threaded (Exudyn threads 1, BLAS threads 1: one case per core), watched by the
+batch: a case that raises, whose process dies (a segfault, the out-of-memory killer) or that
+exceeds ``timeout_s`` is recorded with that cause and the others go on. Ctrl-C stops the batch:
+running cases are recorded as ``interrupted``, queued ones as ``not run``; the table is
+written in every case.
+
+Resume by content: a case's identity is a hash of its full resolved configuration and of the
+package version (:func:`case_identity`), stored in its summary. Running the batch again skips
+the cases completed with the same identity and runs the rest: failed, timed out, interrupted,
+not run, edited or new; ``force`` runs everything. The batch table
+(one row per case: status, wall time, the means of the main channels, the procedure results)
+is written as ``batch.csv`` and ``batch.parquet``.
 """
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import io
 import json
+import multiprocessing as mp
+import os
 import re
+import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import pandas as pd
@@ -23,37 +34,74 @@ from turbines.errors import DefinitionError
 
 from .config import RunConfig
 from .results import atomic_write_bytes
-from .runner import SUMMARY_FILE, run_case
+from .runner import SUMMARY_FILE, package_version, run_case
 
 #: the channels whose means the batch table holds (aerodynamic and drive torque kept apart)
 MAIN_CHANNELS = ("rotorPower", "aeroTorque", "driveTorque", "aeroPower", "rotorThrust",
                  "rotorSpeed", "generatorPower")
 
 
+def case_identity(case_dict: dict) -> str:
+    """SHA-256 of the resolved configuration (canonical JSON) and the package version: what
+    makes two runs of a case the same run."""
+    text = json.dumps({"case": case_dict, "version": package_version()}, sort_keys=True,
+                      default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _single_threaded(case_dict: dict) -> dict:
+    """The case with Exudyn's thread count 1 unless the case sets one (one case per core)."""
+    structure = dict(case_dict.get("structure") or {})
+    if not structure.get("threads"):
+        structure["threads"] = 1
+    return {**case_dict, "structure": structure}
+
+
+def _record(folder: Path, summary: dict) -> dict:
+    folder.mkdir(parents=True, exist_ok=True)
+    atomic_write_bytes(folder / SUMMARY_FILE, json.dumps(summary, indent=2,
+                                                         default=str).encode())
+    return summary
+
+
 def _run_one(case_dict: dict, out_dir: str) -> dict:
-    """Worker: run one case, never raise (errors are returned as the case's summary)."""
-    case = RunConfig.from_dict(case_dict)
+    """Worker: run one case, never raise (errors are returned as the case's summary, which
+    carries the case's identity)."""
+    ident = case_identity(case_dict)
+    case = RunConfig.from_dict(_single_threaded(case_dict))
     folder = Path(out_dir) / case.name
     try:
-        return run_case(case, folder, progress=False)
+        summary = run_case(case, folder, progress=False)
     except BaseException as exc:
-        summary = {"case": case_dict, "status": f"failed: {type(exc).__name__}: {exc}",
-                   "traceback": traceback.format_exc()}
-        folder.mkdir(parents=True, exist_ok=True)
-        atomic_write_bytes(folder / SUMMARY_FILE, json.dumps(summary, indent=2).encode())
-        return summary
+        return _record(folder, {"case": case_dict, "identity": ident,
+                                "status": f"failed: {type(exc).__name__}: {exc}",
+                                "traceback": traceback.format_exc()})
+    summary["case"], summary["identity"] = case_dict, ident
+    return _record(folder, summary)
 
 
-def finished(out_dir, name: str) -> dict | None:
-    """The summary of a case that completed in an earlier run of the batch, else None."""
-    path = Path(out_dir) / name / SUMMARY_FILE
-    if not path.is_file():
-        return None
+def earlier(out_dir, case_dict: dict) -> dict | None:
+    """The summary an earlier run of the batch left for this very case (same identity), or
+    None (never run, edited since, or the summary unreadable)."""
+    path = Path(out_dir) / str(case_dict.get("name")) / SUMMARY_FILE
     try:
         s = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
         return None
-    return s if s.get("status") == "completed" else None
+    return s if s.get("identity") == case_identity(case_dict) else None
+
+
+def finished(out_dir, name_or_case) -> dict | None:
+    """The summary of a case that completed in an earlier run with the same configuration."""
+    case = name_or_case if isinstance(name_or_case, dict) else None
+    if case is None:                                  # by name: whatever ran there
+        try:
+            s = json.loads((Path(out_dir) / name_or_case / SUMMARY_FILE).read_text())
+        except (OSError, json.JSONDecodeError):
+            return None
+        return s if s.get("status") == "completed" else None
+    s = earlier(out_dir, case)
+    return s if s is not None and s.get("status") == "completed" else None
 
 
 #: a Dask scheduler address: [protocol://]host:port
@@ -73,49 +121,156 @@ def check_scheduler(address: str, option: str = "--scheduler") -> None:
 
 def run_batch(cases: list[RunConfig], out_dir, workers: int | None = None,
               scheduler: str | None = None, progress=None,
-              connect_timeout_s: float = 10.0) -> pd.DataFrame:
-    """Run ``cases`` (skipping completed ones) locally on ``workers`` processes, or on the Dask
-    scheduler at ``scheduler`` (e.g. ``tcp://10.0.0.5:8786``; a scheduler that does not
-    answer within ``connect_timeout_s`` [s] is a DefinitionError naming it). Returns the batch
-    table."""
+              connect_timeout_s: float = 10.0, timeout_s: float | None = None,
+              force: bool = False, retries: int = 0) -> pd.DataFrame:
+    """Run ``cases`` on ``workers`` local processes (default: the CPU count), or on the Dask
+    scheduler at ``scheduler`` (e.g. ``tcp://10.0.0.5:8786``; a scheduler that does not answer
+    within ``connect_timeout_s`` [s] is a DefinitionError naming it, ``retries`` the Dask
+    retries of a case whose worker died). ``timeout_s`` [s] limits each local case's wall
+    time. Resume rules: module docstring. Returns the batch table, written in every case (its
+    ``attrs['interrupted']`` is True after Ctrl-C)."""
     if scheduler:
         check_scheduler(scheduler)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda msg: None)
+    dicts = [c.as_dict() for c in cases]
     summaries, todo = {}, []
-    for c in cases:
-        done = finished(out, c.name)
-        if done is not None:
-            summaries[c.name] = {**done, "skipped": True}
-            say(f"{c.name}: already completed, skipped")
+    for c, d in zip(cases, dicts):
+        before = None if force else finished(out, d)
+        if before is not None:
+            summaries[c.name] = {**before, "skipped": True}
+            say(f"{c.name}: completed earlier with the same configuration, skipped")
         else:
-            todo.append(c)
+            todo.append(d)
+    interrupted = False
     if todo:
-        args = [(c.as_dict(), str(out)) for c in todo]
-        if scheduler:
-            from distributed import Client  # the optional dask extra (checked above)
-            try:
-                client = Client(scheduler, timeout=f"{connect_timeout_s}s")
-            except (OSError, TimeoutError) as exc:
-                raise DefinitionError(f"no Dask scheduler answered within "
-                                      f"{connect_timeout_s:g} s ({type(exc).__name__})", None,
-                                      "--scheduler", scheduler) from None
-            with client:
-                futures = [client.submit(_run_one, *a, pure=False, key=f"flexrotor-{c.name}")
-                           for a, c in zip(args, todo)]
-                for c, f in zip(todo, futures):
-                    summaries[c.name] = f.result()
-                    say(f"{c.name}: {summaries[c.name]['status']}")
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futures = [pool.submit(_run_one, *a) for a in args]
-                for c, f in zip(todo, futures):
-                    summaries[c.name] = f.result()
-                    say(f"{c.name}: {summaries[c.name]['status']}")
+        run = _run_dask if scheduler else _run_local
+        try:
+            run(todo, out, summaries, say, workers=workers, scheduler=scheduler,
+                connect_timeout_s=connect_timeout_s, timeout_s=timeout_s, retries=retries)
+        except KeyboardInterrupt:
+            interrupted = True
+            for d in todo:
+                summaries.setdefault(d["name"], {"case": d, "status": "not run"})
+            say("interrupted: running cases recorded as interrupted, queued ones as not run")
     table = batch_table([summaries[c.name] for c in cases])
+    table.attrs["interrupted"] = interrupted
     write_table(table, out)
     return table
+
+
+class _Progress:
+    """'k of N' messages with the remaining time estimated from the cases finished so far."""
+
+    def __init__(self, n: int, say):
+        self.n, self.k, self.say, self.t0 = n, 0, say, time.perf_counter()
+
+    def __call__(self, name: str, status: str) -> None:
+        self.k += 1
+        left = (time.perf_counter() - self.t0) / self.k * (self.n - self.k)
+        self.say(f"[{self.k} of {self.n}] {name}: {status} (about {left:.0f} s left)")
+
+
+def _run_local(todo, out, summaries, say, workers=None, timeout_s=None, **_):
+    """One process per case, ``workers`` at a time, each watched for death and timeout."""
+    workers = workers or os.cpu_count() or 1
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    queue, running = list(todo), {}
+    report = _Progress(len(todo), say)
+    # one thread per case: BLAS pools read these when the child starts
+    threads = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                d = queue.pop(0)
+                folder = out / d["name"]
+                (folder / SUMMARY_FILE).unlink(missing_ok=True)   # only this run's counts
+                saved = {k: os.environ.get(k) for k in threads}
+                os.environ.update(threads)
+                try:
+                    proc = ctx.Process(target=_run_one, args=(d, str(out)), daemon=True)
+                    proc.start()
+                finally:
+                    for k, v in saved.items():
+                        if v is None:
+                            os.environ.pop(k, None)
+                        else:
+                            os.environ[k] = v
+                running[d["name"]] = (proc, time.perf_counter(), d)
+            for name, (proc, t0, d) in list(running.items()):
+                late = timeout_s is not None and time.perf_counter() - t0 > timeout_s
+                if proc.is_alive() and not late:
+                    continue
+                if late and proc.is_alive():
+                    proc.kill()
+                    proc.join()
+                    summary = _record(out / name, {
+                        "case": d, "identity": case_identity(d),
+                        "status": f"timed out after {timeout_s:g} s",
+                        "wall_time_s": time.perf_counter() - t0})
+                else:
+                    proc.join()
+                    summary = _read_summary(out / name)
+                    if summary is None:
+                        summary = _record(out / name, {
+                            "case": d, "identity": case_identity(d),
+                            "status": f"failed: worker died (exit code {proc.exitcode})",
+                            "wall_time_s": time.perf_counter() - t0})
+                summaries[name] = summary
+                del running[name]
+                report(name, summary["status"])
+            time.sleep(0.02)
+    except KeyboardInterrupt:
+        for name, (proc, t0, d) in running.items():
+            proc.kill()
+            proc.join()
+            summaries[name] = _record(out / name, {
+                "case": d, "identity": case_identity(d), "status": "interrupted",
+                "wall_time_s": time.perf_counter() - t0})
+        raise
+
+
+def _read_summary(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / SUMMARY_FILE).read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def _run_dask(todo, out, summaries, say, scheduler=None, connect_timeout_s=10.0, retries=0,
+              **_):
+    """Cases as Dask tasks (keys unique to this batch), collected as they complete; a task
+    whose worker died (``KilledWorker``) or that raised is that case's recorded failure."""
+    from distributed import Client, as_completed  # the optional dask extra (checked above)
+    try:
+        client = Client(scheduler, timeout=f"{connect_timeout_s}s")
+    except (OSError, TimeoutError) as exc:
+        raise DefinitionError(f"no Dask scheduler answered within {connect_timeout_s:g} s "
+                              f"({type(exc).__name__})", None, "--scheduler",
+                              scheduler) from None
+    token = os.urandom(4).hex()
+    report = _Progress(len(todo), say)
+    with client:
+        futures = {client.submit(_run_one, d, str(out), pure=False, retries=retries,
+                                 key=f"flexrotor-{token}-{d['name']}"): d for d in todo}
+        try:
+            for f in as_completed(futures):
+                d = futures[f]
+                try:
+                    summary = f.result()
+                except Exception as exc:            # KilledWorker, a lost connection, ...
+                    summary = _record(out / d["name"], {
+                        "case": d, "identity": case_identity(d),
+                        "status": f"failed: {type(exc).__name__}: {exc}"})
+                summaries[d["name"]] = summary
+                report(d["name"], summary["status"])
+        except KeyboardInterrupt:
+            for f, d in futures.items():
+                if not f.done():
+                    f.cancel()
+                    summaries[d["name"]] = {"case": d, "status": "interrupted"}
+            raise
 
 
 def batch_table(summaries: list[dict]) -> pd.DataFrame:

@@ -11,7 +11,6 @@ import json
 import os
 import sys
 import tempfile
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +35,7 @@ from .plots import campbell_plot, power_curve_plot, speed_torque_plot, torque_az
 from .procedures import compare_cases
 from .progress import Bar, say
 from .results import atomic_write_bytes, write_frame
-from .runner import CHANNELS_FILE, SUMMARY_FILE, run_case
+from .runner import CHANNELS_FILE, SUMMARY_FILE, package_version, run_case
 
 
 class _Parser(argparse.ArgumentParser):
@@ -98,14 +97,6 @@ def _writable_file(path, option: str) -> Path:
 POSITIVE = _number(float, 0.0, lo_open=True)
 NONNEG = _number(float, 0.0)
 COUNT = _number(int, 1)
-
-
-def package_version() -> str:
-    """The installed distribution's version (``flexrotor --version``)."""
-    try:
-        return version("flexrotor")
-    except PackageNotFoundError:       # running from a source tree that is not installed
-        return "0+unknown"
 
 
 def _info(args) -> int:
@@ -428,10 +419,14 @@ def _batch(args) -> int:
     cases = load_cases(args.matrix)
     _writable_dir(args.out, "--out")
     table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,
-                      progress=None if args.quiet else say())
+                      progress=None if args.quiet else say(), timeout_s=args.timeout,
+                      force=args.force, retries=args.retries)
     with pd.option_context("display.width", 160, "display.max_columns", 12):
         print(table[[c for c in ("case", "status", "skipped", "wall_time_s") if c in table]]
               .to_string(index=False))
+    if table.attrs.get("interrupted"):
+        print("flexrotor batch: interrupted; the table lists what ran (run again to resume)",
+              file=sys.stderr)
     return 0 if (table["status"] == "completed").all() else 1
 
 
@@ -550,6 +545,12 @@ def build_parser() -> argparse.ArgumentParser:
     bat.add_argument("matrix", help="case file with a sweep")
     bat.add_argument("--out", required=True, help="output folder: one sub-folder per case")
     bat.add_argument("--workers", type=COUNT, help="local processes (default: CPU count)")
+    bat.add_argument("--timeout", type=POSITIVE, help="wall-time limit per case [s] (local)")
+    bat.add_argument("--force", action="store_true",
+                     help="run every case again (default: skip those completed with the same "
+                          "configuration and package version)")
+    bat.add_argument("--retries", type=_number(int, 0), default=0,
+                     help="Dask: retries of a case whose worker died")
     bat.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. "
                                          "tcp://host:8786")
     bat.set_defaults(func=_batch)

@@ -8,6 +8,7 @@ import io
 import itertools
 import json
 import time
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,14 @@ from .progress import say as progress_say
 from .results import atomic_write_bytes
 
 CHANNELS_FILE, SUMMARY_FILE = "channels.parquet", "summary.json"
+
+
+def package_version() -> str:
+    """The installed distribution's version (``flexrotor --version``, result summaries)."""
+    try:
+        return version("flexrotor")
+    except PackageNotFoundError:       # running from a source tree that is not installed
+        return "0+unknown"
 
 
 def _select(df: pd.DataFrame, channels):
@@ -126,7 +135,7 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     defn = load_turbine(case.turbine.name, case.turbine.variant)
-    summary = {"case": case.as_dict(), "status": "running"}
+    summary = {"case": case.as_dict(), "status": "running", "version": package_version()}
     procedure = {}
     if case.procedure.kind == "simulate":
         model, coupling = build(case, defn)

@@ -220,8 +220,12 @@ def test_ctrl_c_during_run_keeps_what_was_computed(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "loads.cli", "run", str(case), "--out",
                           str(out)], cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.PIPE,
                          text=True)
+    import re
     seen, t0 = "", time.time()
-    while "  2%|" not in seen and time.time() - t0 < 120 and p.poll() is None:
+
+    def started():          # the bar shows a percentage >= 1 (it redraws every 0.5 s)
+        return any(int(x) >= 1 for x in re.findall(r"(\d+)%\|", seen))
+    while not started() and time.time() - t0 < 120 and p.poll() is None:
         seen += p.stderr.read(1)
     p.send_signal(signal.SIGINT)
     p.communicate(timeout=120)

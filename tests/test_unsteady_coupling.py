@@ -92,3 +92,21 @@ def test_iwt_steady_wind_means_unchanged_by_the_unsteady_model():
     for u in ("attached", "dynamic-stall"):
         assert means[u][0] == pytest.approx(means["none"][0], rel=0.005)
         assert means[u][1] == pytest.approx(means["none"][1], rel=0.005)
+
+
+#: docs/xrotor.md: the `stiff` cms blades under live loads with dynamic stall, h = 0.02 s
+#: (h = 0.01 s: 5390.3 kN m, 0.54 % lower)
+STIFF_CMS_DS_NM = 5419.6e3
+
+
+@pytest.mark.slow
+def test_flexible_xrotor_under_live_unsteady_loads_is_periodic():
+    """Issue 14: cms blades (`stiff` variant, edge modes off the rotor harmonics) under live
+    streamtube loads with dynamic stall reach a periodic response, and the released rotor
+    holds 0.83 rad/s within 0.2 % with the extracted torque."""
+    from loads.procedures import TorqueCase, imposed_rotation_torque
+    res = imposed_rotation_torque(TorqueCase(variant="stiff", blade="cms", loads="streamtube",
+                                             unsteady="dynamic-stall"))
+    assert res.status == "completed" and res.periodic and res.converged
+    assert abs(res.mean_speed_rad_s / 0.83 - 1) < 0.002
+    assert res.mean_torque_nm == pytest.approx(STIFF_CMS_DS_NM, rel=0.005)
