@@ -86,7 +86,7 @@ def test_plunge_thrust_is_garricks(k):
     linear result, mean thrust coefficient pi |C(k)|^2 (k h0 / b)^2 (per q c). A VAWT blade's
     driving force is this suction in the oscillating cross-flow, so the lag lowers it."""
     h0 = 0.02
-    w, rec = drive("attached", k, h0, 0.0)
+    _, rec = drive("attached", k, h0, 0.0)
     thrust = np.mean([r[2][0] for r in rec]) / (0.5 * 1.0 * 1.0**2 * 2.0)   # q c, U = b = 1
     assert thrust == pytest.approx(np.pi * abs(exact_C(k))**2 * (k * h0)**2, rel=0.03)
 
