@@ -9,8 +9,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -566,6 +568,10 @@ def main(argv: list[str] | None = None) -> int:
     in a batch; what was computed is kept); 2 an input error (one line on stderr naming the
     option, file or field)."""
     args = build_parser().parse_args(argv)
+    # Ctrl-C (SIGINT) stops a run or a batch and keeps its results, also when the launcher
+    # started us with SIGINT ignored (background jobs of a script inherit that)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         return args.func(args)
     except DefinitionError as exc:

@@ -133,7 +133,7 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
     returns the summary. Requested channels are checked against the model's before the run."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
+    started = time.perf_counter()
     defn = load_turbine(case.turbine.name, case.turbine.variant)
     summary = {"case": case.as_dict(), "status": "running", "version": package_version()}
     procedure = {}
@@ -170,7 +170,7 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
         warnings = []
         window = None
     write_channels(df, out / CHANNELS_FILE, {"case": case.name})
-    summary.update({"status": status, "wall_time_s": time.perf_counter() - t0,
+    summary.update({"status": status, "wall_time_s": time.perf_counter() - started,
                     "simulated_s": float(df["time"].iloc[-1]) if len(df) else 0.0,
                     "warnings": warnings, "statistics_window": window,
                     "channels": statistics(df, (window["start_s"], window["end_s"])

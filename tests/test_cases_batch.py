@@ -64,11 +64,15 @@ def test_sweep_expands_into_named_cases(tmp_path):
 def test_run_writes_parquet_with_units_and_summary(tmp_path):
     """flexrotor run: channels read back with pandas; names and units as documented
     (docs/xrotor.md, the model's CHANNEL_UNITS); the summary's statistics match the data."""
+    import time
+
     from loads.cli import main
     from loads.runner import read_channels
     from turbines.structure.vawt import CHANNEL_UNITS
     path = _write(tmp_path, XR)
+    t0 = time.perf_counter()
     assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    wall = time.perf_counter() - t0
     df = pd.read_parquet(tmp_path / "out" / "channels.parquet")
     back = read_channels(tmp_path / "out" / "channels.parquet")
     pd.testing.assert_frame_equal(df, back)
@@ -80,6 +84,7 @@ def test_run_writes_parquet_with_units_and_summary(tmp_path):
     assert df["rotorSpeed"].iloc[-1] == pytest.approx(0.83)
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert s["status"] == "completed"
+    assert 0 < s["wall_time_s"] <= wall        # (once the clock minus the statistics start)
     st = s["channels"]["driveTorque"]
     assert st["mean"] == pytest.approx(df["driveTorque"].mean())
     assert st["max"] == pytest.approx(df["driveTorque"].max()) and st["unit"] == "N m"
