@@ -128,18 +128,23 @@ def _momentum_ct(a):
     return np.where(a <= 0.4, 4 * a * (1 - a), 8 / 9 + (4 - 40 / 9) * a + (50 / 9 - 4) * a**2)
 
 
+def _relative_flow(psi, V, omega, radius, inclination):
+    """Air velocity relative to a rigid blade section at azimuth psi with local axial air speed
+    V [m/s]: components along the direction of motion e_psi (the chord line before pitch) and
+    along the section normal n = cos(delta) e_r - sin(delta) e_z [m/s]."""
+    w_c = -V * np.sin(psi) - omega * radius       # e_psi component (e_psi = (-sin, cos))
+    w_n = V * np.cos(psi) * np.cos(inclination)   # e_r component, projected on n
+    return w_c, w_n
+
+
 def _blade_element(rotor: VawtRotor, psi, V, omega):
     """Relative flow and force per blade length at azimuths psi (n, m) with local axial air
     speed V (n, m): returns alpha, W, force vector components along x (wind), tangential and
     normal, per unit blade length."""
-    r = rotor.radius[:, None]
     delta = rotor.inclination[:, None]
     cpsi, spsi = np.cos(psi), np.sin(psi)
-    w_r = V * cpsi                                # air relative to the blade, polar components
-    w_t = -V * spsi - omega * r
     cd_ = np.cos(delta)
-    w_n = w_r * cd_                               # on the section normal (z component is 0)
-    w_c = w_t                                     # on the chord (e_psi)
+    w_c, w_n = _relative_flow(psi, V, omega, rotor.radius[:, None], delta)
     p = rotor.pitch[:, None]
     # chord and normal turned by the pitch about the span (leading edge outward for p > 0)
     x_a = np.stack([np.cos(p) * 1.0, np.sin(p) * 1.0])          # (c, n) components of chord
@@ -252,13 +257,8 @@ def dms_unsteady(rotor: VawtRotor, wind: float, omega: float, model: str = "dyna
     Returns torque [N m], power [W], cp, tsr, and per azimuth ``psi`` [rad] the one-blade
     torque ``torque_psi`` [N m] and the angles of attack ``alpha`` (slices, azimuths) [rad].
     """
-    qs = dms(rotor, wind, omega, n_azimuth)
-    psi_grid = np.mod(qs.psi, 2 * np.pi)
-    order = np.argsort(psi_grid)
-    pg = np.concatenate([[psi_grid[order][-1] - 2 * np.pi], psi_grid[order],
-                         [psi_grid[order][0] + 2 * np.pi]])
-    Vg = qs.induced[:, order]
-    Vg = np.concatenate([Vg[:, -1:], Vg, Vg[:, :1]], axis=1)
+    induction = StreamtubeLoads(rotor, n_azimuth)    # the dms solution, periodic in azimuth
+    induction.induction(wind, omega)
     n = len(rotor.z)
     r, delta, p = rotor.radius, rotor.inclination, rotor.pitch
     zero = np.zeros(n)
@@ -275,9 +275,8 @@ def dms_unsteady(rotor: VawtRotor, wind: float, omega: float, model: str = "dyna
     psi_out, torque_psi, alpha = [], [], []
     for k in range(revolutions * steps_per_revolution):
         psi = k * dpsi
-        V = np.array([np.interp(np.mod(psi, 2 * np.pi), pg, Vg[i]) for i in range(n)])
-        w_c = -V * np.sin(psi) - omega * r
-        w_n = V * np.cos(psi) * np.cos(delta)
+        V = induction.axial_speed(rotor.z, np.full(n, psi))
+        w_c, w_n = _relative_flow(psi, V, omega, r, delta)
         u = np.stack([w_c, w_n, zero], -1)
         W = np.hypot(w_c, w_n)
         f, m = sec.loads(psi / max(omega, 1e-9), u, frames, spin, W * rotor.chord / NU_AIR)
@@ -321,7 +320,9 @@ class StreamtubeLoads:
         self._key = None
         self.solves = 0
 
-    def _induction(self, wind, omega):
+    def induction(self, wind, omega) -> DMSResult:
+        """The streamtube solution for ``wind`` [m/s] and ``omega`` [rad/s], re-solved only
+        when either moved by more than ``tolerance`` since the last solve."""
         key = (wind, omega)
         if self._key is not None:
             w0, o0 = self._key
@@ -369,7 +370,7 @@ class StreamtubeLoads:
         :meth:`unsteady_sections`) the section loads are unsteady, advanced to time ``t`` [s]
         with the markers' ``angular_velocity`` (n,3) [rad/s]; otherwise quasi-steady at the
         quarter chord."""
-        self._induction(float(wind), float(omega))
+        self.induction(float(wind), float(omega))
         rel = np.asarray(position, float) - self.origin
         psi = np.arctan2(rel[:, 1], rel[:, 0])
         V = self.axial_speed(rel[:, 2], psi)

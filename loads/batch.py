@@ -91,16 +91,9 @@ def earlier(out_dir, case_dict: dict) -> dict | None:
     return s if s.get("identity") == case_identity(case_dict) else None
 
 
-def finished(out_dir, name_or_case) -> dict | None:
+def finished(out_dir, case_dict: dict) -> dict | None:
     """The summary of a case that completed in an earlier run with the same configuration."""
-    case = name_or_case if isinstance(name_or_case, dict) else None
-    if case is None:                                  # by name: whatever ran there
-        try:
-            s = json.loads((Path(out_dir) / name_or_case / SUMMARY_FILE).read_text())
-        except (OSError, json.JSONDecodeError):
-            return None
-        return s if s.get("status") == "completed" else None
-    s = earlier(out_dir, case)
+    s = earlier(out_dir, case_dict)
     return s if s is not None and s.get("status") == "completed" else None
 
 

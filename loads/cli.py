@@ -418,6 +418,13 @@ def _run(args) -> int:
 
 
 def _batch(args) -> int:
+    if args.retries and not args.scheduler:
+        raise DefinitionError("retries are Dask's (give --scheduler); a local case that fails "
+                              "runs again with the next batch run", None, "--retries",
+                              args.retries)
+    if args.timeout is not None and args.scheduler:
+        raise DefinitionError("the per-case timeout applies to local batches", None,
+                              "--timeout", args.timeout)
     cases = load_cases(args.matrix)
     _writable_dir(args.out, "--out")
     table = run_batch(cases, args.out, workers=args.workers, scheduler=args.scheduler,

@@ -166,6 +166,10 @@ class AeroConfig(Config):
         if self.unsteady != "none" and self.model not in ("bem", "streamtube"):
             raise DefinitionError("unsteady section aerodynamics need live loads (model: bem "
                                   "or streamtube)", None, "unsteady", self.unsteady)
+        if self.flow_curvature and self.unsteady == "none":
+            raise DefinitionError("flow curvature is part of the unsteady section model (set "
+                                  "unsteady: attached or dynamic-stall)", None,
+                                  "flow_curvature", self.flow_curvature)
         if self.unsteady != "none" and self.dynamic_stall:
             raise DefinitionError("Oye's dynamic stall and the unsteady section model are "
                                   "alternatives (unsteady: dynamic-stall contains it)", None,

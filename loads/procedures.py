@@ -98,6 +98,9 @@ class TorqueCase(Config):
         if self.min_revolutions < self.average_revolutions:
             raise DefinitionError("must be >= average_revolutions", None, "min_revolutions",
                                   self.min_revolutions)
+        if self.flow_curvature and self.unsteady == "none":
+            raise DefinitionError("flow curvature needs an unsteady section model", None,
+                                  "flow_curvature", self.flow_curvature)
         if self.unsteady != "none" and self.loads != "streamtube":
             raise DefinitionError("unsteady section aerodynamics need live loads (loads: "
                                   "streamtube)", None, "unsteady", self.unsteady)

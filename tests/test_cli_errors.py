@@ -63,6 +63,15 @@ def test_bad_option_is_one_line_with_exit_2(argv, names, capsys, tmp_path, monke
         assert n in err, (n, err)
 
 
+@pytest.mark.parametrize("extra, option", [(["--retries", "2"], "--retries"),
+                                           (["--timeout", "5", "--scheduler",
+                                             "tcp://127.0.0.1:9"], "--timeout")])
+def test_batch_options_that_would_be_ignored_are_refused(sweep, tmp_path, capsys, extra,
+                                                         option):
+    rc, err = _run(["batch", str(sweep), "--out", str(tmp_path / "o"), *extra], capsys)
+    assert rc == 2 and option in err and len(err.splitlines()) == 1
+
+
 def test_batch_workers_and_run_of_a_sweep(sweep, tmp_path, capsys):
     rc, err = _run(["batch", str(sweep), "--out", str(tmp_path / "o"), "--workers", "0"], capsys)
     assert rc == 2 and "--workers" in err and len(err.splitlines()) == 1

@@ -268,10 +268,11 @@ def test_attached_model_steady_equals_the_static_polar():
 
 
 def test_dms_with_unsteady_sections_tends_to_quasi_steady_for_small_chords():
-    """The unsteady model's lag scales with the reduced frequency c / (2 r): on the SNL 17 m
+    """The unsteady model's lag scales with the reduced frequency k = c / (2 r): on the SNL 17 m
     rotor with the chord shrunk 20-fold the unsteady streamtube torque is the quasi-steady one
-    within 1 %; at the real chord (c / 2R = 0.036) the attached-flow lag lowers it (the
-    tangential force is the suction of the lagging effective angle; docs/aero-vawt.md)."""
+    within 1 %. At the real chord the driving force, the leading-edge suction of the 1P
+    cross-flow, scales like Garrick's abs(C(k))^2 (test_plunge_thrust_is_garricks): the ratio
+    is at most the equator's factor (the smallest k of the blade) and within 0.08 of it."""
     import dataclasses
 
     from aero.vawt import dms, dms_unsteady, rotors_from_definition
@@ -285,4 +286,20 @@ def test_dms_with_unsteady_sections_tends_to_quasi_steady_for_small_chords():
     assert un == pytest.approx(qs, rel=0.01)
     full_qs = dms(rot, V, om).torque
     full = dms_unsteady(rot, V, om, "attached", revolutions=3, steps_per_revolution=180)
-    assert 0.7 * full_qs < full["torque"] < 0.95 * full_qs
+    garrick = abs(exact_C(rot.chord.mean() / (2 * rot.radius.max())))**2      # 0.883
+    assert garrick - 0.08 < full["torque"] / full_qs < garrick + 0.01
+
+
+def test_indicial_fits_against_the_exact_theodorsen_function():
+    """The documented accuracy of the fits (docs/unsteady.md): WAGNER_FIT within 0.8 % and
+    0.6 deg of C(k) for k = 0.01..1, R. T. Jones' classical fit 2.08 % out (why it was not
+    kept)."""
+    from aero.unsteady import JONES_FIT, WAGNER_FIT, fit_transfer
+    k = np.logspace(-2, 0, 300)
+    C = exact_C(k)
+    for fit, mag, phase in ((WAGNER_FIT, 0.008, 0.6), (JONES_FIT, 0.021, 1.4)):
+        H = fit_transfer(k, fit)
+        assert np.abs(np.abs(H) / np.abs(C) - 1).max() < mag
+        assert np.abs(np.degrees(np.angle(H / C))).max() < phase
+    assert np.abs(np.abs(fit_transfer(k, JONES_FIT)) / np.abs(C) - 1).max() > 0.02
+    assert sum(WAGNER_FIT.A) == pytest.approx(0.5, abs=1e-12)        # phi(0) = 1/2

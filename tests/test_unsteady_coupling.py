@@ -15,6 +15,7 @@ from turbines.errors import DefinitionError
     ({"model": "streamtube", "unsteady": "theodorsen"}, "unsteady"),
     ({"model": "tabulated", "unsteady": "attached"}, "unsteady"),
     ({"model": "bem", "unsteady": "attached", "dynamic_stall": True}, "unsteady"),
+    ({"model": "streamtube", "flow_curvature": True}, "flow_curvature"),   # would be ignored
 ])
 def test_the_switch_is_validated(aero, field):
     with pytest.raises(DefinitionError) as exc:
@@ -22,11 +23,19 @@ def test_the_switch_is_validated(aero, field):
     assert field in str(exc.value)
 
 
-def test_the_switch_from_yaml_python_and_cli(capsys):
+def test_the_switch_reaches_the_couplings_from_yaml_python_and_cli(capsys):
+    """YAML and the Python shortcut build couplings that carry the unsteady sections; the CLI
+    refuses the switch on tabulated loads (one line, exit 2)."""
+    from loads.build import build
+    from loads.hawt import steady_wind
     cfg = RunConfig.from_dict({"turbine": {"name": "xrotor"},
                                "aero": {"model": "streamtube", "unsteady": "dynamic-stall"}})
-    assert cfg.aero.unsteady == "dynamic-stall"
-    assert cfg.aero.replace(unsteady="attached").unsteady == "attached"
+    _, vawt = build(cfg)
+    assert [s.model for s in vawt.sections] == ["dynamic-stall"] * 2    # one per blade group
+    _, quasi = build(cfg.replace(aero=cfg.aero.replace(unsteady="none")))
+    assert quasi.sections is None
+    _, hawt = build(steady_wind(unsteady="attached", duration=1.0, tower=None))
+    assert hawt.aero.unsteady == "attached"
     rc = main(["torque", "xrotor", "--unsteady", "attached"])      # tabulated loads
     assert rc == 2 and "--unsteady" in capsys.readouterr().err
 
@@ -94,8 +103,9 @@ def test_iwt_steady_wind_means_unchanged_by_the_unsteady_model():
         assert means[u][1] == pytest.approx(means["none"][1], rel=0.005)
 
 
-#: docs/xrotor.md: the `stiff` cms blades under live loads with dynamic stall, h = 0.02 s
-#: (h = 0.01 s: 5390.3 kN m, 0.54 % lower)
+#: regression guard, not a validation: the documented result (docs/xrotor.md) of the `stiff`
+#: cms blades under live loads with dynamic stall, h = 0.02 s (h = 0.01 s: 5390.3 kN m,
+#: 0.54 % lower)
 STIFF_CMS_DS_NM = 5419.6e3
 
 
