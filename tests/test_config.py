@@ -69,6 +69,8 @@ def test_every_config_field_is_settable_from_yaml():
                       "aero": {"model": "tabulated" if row["path"] == "aero.table" else "bem"}}
         if row["path"] == "aero.model":
             data["aero"] = {}
+        if row["path"] == "aero.flow_curvature":        # part of the unsteady model
+            data["aero"]["unsteady"] = "attached"
         target = data
         keys = row["path"].split(".")
         for k in keys[:-1]:
