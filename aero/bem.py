@@ -66,13 +66,34 @@ class RotorGeometry:
         z = z_of_arc(blade, arcs)
         sec = sections_at_z(blade, z)
         quarter = sec.half_chord + (0.25 * sec.chord)[:, None] * sec.r_c2[:, :, 0]
-        thick = np.interp(z, blade.geometry["z_m"], blade.geometry["rel_thickness_pct"])
-        polars = StationPolars.blend([PolarTable.from_definition(p) for p in blade.polars], thick)
         return cls(points=quarter, frames=sec.r_c2, chord=sec.chord, width=np.diff(edges),
-                   polars=polars, blades=lay.blade_count, hub_radius=lay.hub_radius_m,
-                   cone=np.radians(lay.cone_deg), tilt=np.radians(lay.shaft_tilt_deg),
-                   hub_height=lay.hub_height_m, tip_radius=defn.rotor_diameter_m / 2,
+                   polars=station_polars(blade, z), blades=lay.blade_count,
+                   hub_radius=lay.hub_radius_m, cone=np.radians(lay.cone_deg),
+                   tilt=np.radians(lay.shaft_tilt_deg), hub_height=lay.hub_height_m,
+                   tip_radius=defn.rotor_diameter_m / 2,
                    air_density=defn.operation.air_density_kg_m3)
+
+    @classmethod
+    def from_stations(cls, span, chord, twist_deg, polars: StationPolars, blades: int,
+                      hub_radius: float, cone_deg: float = 0.0, tilt_deg: float = 0.0,
+                      hub_height: float = 100.0, tip_radius: float | None = None,
+                      air_density: float = 1.225) -> RotorGeometry:
+        """A straight blade given as stations, as AeroDyn and welib give it: ``span`` [m] along
+        the pitch axis from the root (first and last station at the strip ends, so the strip
+        sum is the trapezoidal rule), ``chord`` [m], ``twist_deg`` [deg]; quarter chord on the
+        pitch axis. ``tip_radius`` [m] defaults to hub_radius + last span (unconed)."""
+        z = np.asarray(span, float)
+        if np.any(np.diff(z) <= 0):
+            raise ValueError("station span must increase")
+        edges = np.concatenate([[z[0]], 0.5 * (z[1:] + z[:-1]), [z[-1]]])
+        r_c2 = np.array([frames.section_in_blade_root(t) for t in np.radians(twist_deg)])
+        points = np.column_stack([np.zeros_like(z), np.zeros_like(z), z])
+        return cls(points=points, frames=r_c2, chord=np.asarray(chord, float),
+                   width=np.diff(edges), polars=polars, blades=int(blades),
+                   hub_radius=float(hub_radius), cone=np.radians(cone_deg),
+                   tilt=np.radians(tilt_deg), hub_height=float(hub_height),
+                   tip_radius=float(tip_radius if tip_radius is not None else hub_radius + z[-1]),
+                   air_density=float(air_density))
 
     def section_geometry(self, azimuth: np.ndarray, pitch: float):
         """Positions (m,n,3) and c2 frames (m,n,3,3) in the shaft frame for m azimuths."""
@@ -82,6 +103,22 @@ class RotorGeometry:
             pos.append(o_sb + self.points @ r_sb.T)
             rot.append(np.einsum("ij,njk->nik", r_sb, self.frames))
         return np.array(pos), np.array(rot)
+
+
+def station_polars(blade, z) -> StationPolars:
+    """Polars at pitch-axis stations ``z`` [m] of a definition's blade: with an ``airfoil``
+    column in the geometry each station's named polar, blended linearly in z between geometry
+    stations (AeroDyn's per-node assignment where the stations coincide); without it the two
+    polars of neighbouring relative thickness (the IWT-7.5-164 convention)."""
+    tables = [PolarTable.from_definition(p) for p in blade.polars]
+    g = blade.geometry
+    if "airfoil" not in g.columns:
+        thick = np.interp(z, g["z_m"], g["rel_thickness_pct"])
+        return StationPolars.blend(tables, thick)
+    names = [t.name for t in tables]
+    one_hot = np.array([[float(n == a) for n in names] for a in g["airfoil"]])
+    weights = np.column_stack([np.interp(z, g["z_m"], one_hot[:, j]) for j in range(len(names))])
+    return StationPolars.from_weights(tables, weights)
 
 
 @dataclass
@@ -174,6 +211,25 @@ def spera_induction(k: np.ndarray, a_c: float = 0.2) -> np.ndarray:
     return np.where(high, ah, k / (1.0 + k))
 
 
+def glauert03_induction(k: np.ndarray) -> np.ndarray:
+    """Axial induction with the Glauert correction of Branlard (Wind Turbine Aerodynamics and
+    Vorticity-Based Methods, 2017, ch. 10), as welib's steady BEM applies it: where the
+    momentum value a_m = k / (1 + k) exceeds a_c = 0.3, a = C_T / (4 F (1 - a_m (5 - 3 a_m) / 4))
+    with the element's C_T = 4 k F (1 - a)^2 (its fixed point, so a is the smaller root of
+    k a^2 - (2 k + D) a + k = 0, D = 1 - a_m (5 - 3 a_m) / 4). The switch is not continuous:
+    at a_m = 0.3 the induction jumps to 0.3017."""
+    k = np.asarray(k, float)
+    a_m = k / (1.0 + k)
+    high = a_m > 0.3
+    if not high.any():
+        return a_m
+    kh = np.where(high, k, 1.0)
+    am = np.where(high, a_m, 0.5)
+    b = 2 * kh + 1 - am * (5 - 3 * am) / 4
+    ah = 2 * kh / (b + np.sqrt(np.maximum(b * b - 4 * kh * kh, 0.0)))   # smaller root, stable
+    return np.where(high, ah, a_m)
+
+
 #: high-induction corrections of the momentum branch (:func:`axial_induction` dispatches here)
 HIGH_INDUCTION = Registry("high-induction model")
 
@@ -217,6 +273,8 @@ HIGH_INDUCTION.register("buhl", lambda k, F: buhl_induction(k, F),
                         "Buhl's continuous empirical thrust relation (default)")
 HIGH_INDUCTION.register("glauert", lambda k, F: glauert_induction(k),
                         "Glauert's empirical relation")
+HIGH_INDUCTION.register("glauert03", lambda k, F: glauert03_induction(k),
+                        "Glauert's thrust relation above a = 0.3 (Branlard 2017, welib)")
 HIGH_INDUCTION.register("spera", lambda k, F: spera_induction(k),
                         "Spera's linear relation above a_c = 0.2")
 
@@ -228,7 +286,11 @@ class BEMOptions(Config):
     tip_loss: bool = option(True, doc="Prandtl tip loss")
     hub_loss: bool = option(True, doc="Prandtl hub loss")
     wake_rotation: bool = option(True, doc="tangential induction")
+    tangential_loss: bool = option(True, doc="loss factor F in the tangential momentum "
+                                   "balance (AeroDyn, CCBlade); welib and HAWC2 leave it out")
     drag_in_induction: bool = option(True, doc="drag in the momentum balance")
+    moment_in_torque: bool = option(True, doc="airfoil pitching moments in the shaft torque "
+                                    "(their component on the shaft axis: cone, prebend)")
     high_induction: str = option("buhl", choices=HIGH_INDUCTION,
                                  doc="high-induction correction")
     skewed_wake: bool = option(False, doc="Pitt-Peters skewed-wake correction")
@@ -313,7 +375,7 @@ def momentum_factors(phi, cl, cd, sigma, radius, rotor, opt: BEMOptions,
                 opt.hub_loss)
     s_safe = np.where(np.abs(s) < sin_floor, sin_floor, s)
     k = sigma * cn / (4 * F * s_safe**2)
-    kp = sigma * ct / (4 * F * s_safe * c)
+    kp = sigma * ct / (4 * (F if opt.tangential_loss else 1.0) * s_safe * c)
     if not opt.wake_rotation:
         kp = np.zeros_like(kp)
     return s, c, F, k, kp, axial_induction(k, F, opt.high_induction)
@@ -417,6 +479,8 @@ def solve(rotor: RotorGeometry, wind: float, omega: float, pitch: float = 0.0,
     # shaft torque: moments of the forces plus the airfoil pitching moments (about the span
     # axes, which lean off the rotor plane with cone and prebend: +0.44 % on the IWT at 11 m/s)
     m_shaft = q * rotor.chord * st["cm"] * el.e_s[..., 0]                # N m/m about the shaft
+    if not options.moment_in_torque:
+        m_shaft = 0.0 * m_shaft
     torque = rotor.blades * np.mean(((np.cross(el.pos, f)[..., 0] + m_shaft) * dl).sum(-1))
     power = torque * omega
     area = np.pi * rotor.tip_radius**2

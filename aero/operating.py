@@ -49,6 +49,26 @@ def optimum(rotor: RotorGeometry, options: BEMOptions = BEMOptions(), wind: floa
     return Optimum(float(lam), float(pit), float(cp(lam, pit)))
 
 
+def cp_lambda(defn, tsrs, pitches, wind: float = 8.0, rotor: RotorGeometry | None = None,
+              options: BEMOptions = BEMOptions(), progress=None) -> list[dict]:
+    """Power, thrust and torque coefficients at tip-speed ratios ``tsrs`` and pitch angles
+    ``pitches`` [rad], hub-height ``wind`` [m/s] (without Reynolds dependence the coefficients
+    do not depend on it; the shear and tilt of the definition do count). Cq = Q / (q pi R^3).
+    Returns points with tsr, pitch_deg, cp, ct, cq, converged; ``progress(done, total)``."""
+    rotor = rotor or RotorGeometry.from_turbine(defn)
+    R = rotor.tip_radius
+    qAR = 0.5 * rotor.air_density * wind**2 * np.pi * R**3
+    grid = [(float(p), float(t)) for p in np.atleast_1d(pitches) for t in np.atleast_1d(tsrs)]
+    points = []
+    for pitch, tsr in grid:
+        r = solve(rotor, wind, tsr * wind / R, pitch, options=options)
+        points.append({"tsr": tsr, "pitch_deg": float(np.degrees(pitch)), "cp": r.cp,
+                       "ct": r.ct, "cq": r.torque / qAR, "converged": r.all_converged})
+        if progress:
+            progress(len(points), len(grid))
+    return points
+
+
 def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
                     options: BEMOptions = BEMOptions(),
                     progress=None) -> tuple[list[dict], dict]:

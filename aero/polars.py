@@ -146,6 +146,18 @@ class StationPolars:
                 out[i] = (1 - w) * grids[j] + w * grids[j + 1]
         return cls(out)
 
+    @classmethod
+    def from_weights(cls, tables: list[PolarTable], weights) -> StationPolars:
+        """Station polars as weighted sums of ``tables``: ``weights`` (n_stations, n_tables),
+        each row summing to 1 (a named polar per station is a one-hot row; a Bladed foil, a
+        two-set blend in thickness, has two non-zero entries)."""
+        w = np.atleast_2d(np.asarray(weights, float))
+        if w.shape[1] != len(tables):
+            raise PolarError(f"{w.shape[1]} weights per station for {len(tables)} polars")
+        if not np.allclose(w.sum(axis=1), 1.0, atol=1e-9):
+            raise PolarError("polar weights of a station must sum to 1")
+        return cls(np.einsum("sm,mkg->skg", w, np.array([t.on_grid() for t in tables])))
+
     def stall_angles(self, search_deg: float = 30.0, min_cl_max: float = 0.3):
         """Angles of attack [rad] of maximum and minimum lift within +-``search_deg`` per
         station: (positive, negative) stall angles; NaN where the polar has no lift peak of

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from aero.bem import HIGH_INDUCTION, BEMOptions
-from aero.operating import operating_curve
+from aero.operating import cp_lambda, operating_curve
 from aero.unsteady import UNSTEADY_MODELS
 from aero.vawt import STREAMTUBE_MODELS
 from turbines import DefinitionError, list_turbines, load_turbine
@@ -140,8 +140,8 @@ def _campbell(args) -> int:
 
 
 #: options of ``flexrotor steady`` per turbine kind (the others are refused, not ignored)
-STEADY_OPTIONS = {"hawt": {"wind": "3:25:1", "high_induction": "buhl", "plot": None},
-                  "vawt": {"tsr": "2:10:0.25", "model": "dms"}}
+STEADY_OPTIONS = {"hawt": {"wind": None, "high_induction": "buhl", "plot": None, "pitch": None},
+                  "vawt": {"model": "dms"}}
 
 
 def _kind_options(args, table: dict, kind: str, command: str) -> None:
@@ -160,10 +160,13 @@ def _steady(args) -> int:
     defn = load_turbine(args.turbine, args.variant)
     _kind_options(args, STEADY_OPTIONS, defn.kind, "steady")
     if defn.kind == "vawt":
+        args.tsr = args.tsr or "2:10:0.25"
         return _steady_vawt(defn, args)
     opts = BEMOptions(high_induction=args.high_induction)
     op = defn.operation
-    winds = _range(args.wind, "--wind", op.cut_in_wind_m_s, op.cut_out_wind_m_s,
+    if args.tsr is not None or args.pitch is not None:
+        return _cp_lambda(defn, args, opts)
+    winds = _range(args.wind or "3:25:1", "--wind", op.cut_in_wind_m_s, op.cut_out_wind_m_s,
                    "m/s (the definition's cut-in to cut-out)")
     if args.plot:
         _writable_file(args.plot, "--plot")
@@ -183,6 +186,32 @@ def _steady(args) -> int:
         print(f"{p['wind_speed_m_s']:8.1f} {p['rotor_speed_rpm']:6.2f} {p['pitch_deg']:6.2f} "
               f"{p['electrical_power_W'] / 1e3:10.0f} {p['thrust_N'] / 1e3:8.0f} {p['cp']:6.3f} "
               f"{p['ct']:6.3f}")
+    return 0
+
+
+def _cp_lambda(defn, args, opts) -> int:
+    """HAWT power, thrust and torque coefficients against tip-speed ratio at fixed pitch."""
+    if args.plot:
+        raise DefinitionError("the Cp-lambda mode (--tsr/--pitch) prints a table; --plot draws "
+                              "the operating curve", None, "--plot", args.plot)
+    tsrs = _range(args.tsr or "2:14:0.5", "--tsr", 0.1, 30.0)
+    pitches = _range(args.pitch or "0", "--pitch", -30.0, 90.0, "deg")
+    wind = _range(args.wind or "8", "--wind", 0.1, 100.0, "m/s")
+    if len(wind) != 1:
+        raise DefinitionError("the Cp-lambda mode takes one reference wind speed", None,
+                              "--wind", args.wind)
+    with Bar("Cp-lambda", "point", quiet=args.quiet) as bar:
+        points = cp_lambda(defn, tsrs, np.radians(pitches), float(wind[0]), options=opts,
+                           progress=bar)
+    if args.json:
+        print(json.dumps({"wind_speed_m_s": float(wind[0]), "high_induction": opts.high_induction,
+                          "points": points}, indent=2))
+        return 0
+    print(f"{defn.name}: Cp, Ct, Cq at {wind[0]:g} m/s ({opts.high_induction})")
+    print(f"{'TSR':>6s} {'pitch':>6s} {'Cp':>7s} {'Ct':>7s} {'Cq':>7s}")
+    for p in points:
+        print(f"{p['tsr']:6.2f} {p['pitch_deg']:6.2f} {p['cp']:7.4f} {p['ct']:7.4f} "
+              f"{p['cq']:7.4f}")
     return 0
 
 
@@ -293,8 +322,12 @@ def build_parser() -> argparse.ArgumentParser:
                                        "within cut-in..cut-out [m/s] (default 3:25:1)")
     steady.add_argument("--high-induction", choices=list(HIGH_INDUCTION.names()),
                         help="HAWT: high-induction correction of the BEM (default buhl)")
-    steady.add_argument("--tsr", help="VAWT: tip-speed ratios START:STOP:STEP "
-                                      "(default 2:10:0.25)")
+    steady.add_argument("--tsr", help="tip-speed ratios START:STOP:STEP (VAWT default "
+                                      "2:10:0.25; HAWT: the Cp-lambda curve at --pitch, "
+                                      "default 2:14:0.5)")
+    steady.add_argument("--pitch", help="HAWT: Cp-lambda curve at these pitch angles [deg], "
+                                        "START:STOP:STEP or a number (default 0); --wind is "
+                                        "then the reference wind (default 8 m/s)")
     steady.add_argument("--model", choices=list(STREAMTUBE_MODELS.names()),
                         help="VAWT: streamtube model (default dms; modified, app1, app2: "
                              "Keinan's, docs/aero-vawt.md)")

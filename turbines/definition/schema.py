@@ -79,6 +79,9 @@ BLADE_GEOMETRY = TableSpec(
                required=False, default=0.0),
         Column("arc_m", "m", "arc length along the curved centreline at this station",
                required=False, check="nonneg"),
+        Column("airfoil", "-", "name of the station's polar in the polar index (per-station "
+               "assignment, blended linearly along z between stations); absent: the polars of "
+               "neighbouring relative thickness are blended", required=False, kind="str"),
     ),
 )
 

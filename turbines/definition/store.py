@@ -174,6 +174,13 @@ def _load_blade(spec: Any, folder: Path, source: str) -> Blade:
         matrices = read_table(_file(spec, "matrices", folder, "blade", source),
                               schema.BLADE_MATRICES)
     polars = load_polar_set(_file(spec, "polars", folder, "blade", source))
+    if "airfoil" in geometry.columns:
+        known = {p.name for p in polars}
+        for i, name in enumerate(geometry["airfoil"]):
+            if name not in known:
+                raise DefinitionError(f"polar not in the polar index ({len(known)} polars)",
+                                      str(_file(spec, "geometry", folder, "blade", source)),
+                                      f"airfoil[row {i + 1}]", name)
     return Blade(structure=structure, geometry=geometry, polars=polars, matrices=matrices)
 
 
