@@ -12,6 +12,10 @@ from scipy.optimize import brentq, minimize_scalar
 
 from .bem import BEMOptions, RotorGeometry, solve
 
+#: relative difference between the definition's rated wind speed and the one the steady BEM
+#: finds, above which the operating curve warns
+RATED_WIND_TOLERANCE = 0.03
+
 
 @dataclass(frozen=True)
 class Optimum:
@@ -80,6 +84,12 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
     Each point has wind_speed_m_s, rotor_speed_rpm, pitch_deg, tsr, aero_power_W,
     electrical_power_W, thrust_N, torque_Nm, cp, ct, converged. The summary gives the optimal
     tip-speed ratio, fine pitch, Cp_max, rated wind speed and the high-induction model used.
+    The definition's ``operation.optimal_tsr`` and ``fine_pitch_deg``, where given, replace the
+    optimiser's values (Cp_max is then Cp at that point); its ``rated_wind_m_s`` is checked
+    against the solved rated wind (``warnings`` beyond :data:`RATED_WIND_TOLERANCE`).
+    Region 1.5 and 2.5 are the speed limits: below the wind where the optimal tip-speed ratio
+    needs the minimum speed the rotor holds it, above the wind where it reaches rated speed the
+    rotor holds rated speed (tip-speed ratio falling) until rated power.
     """
     op = defn.operation
     rotor = rotor or RotorGeometry.from_turbine(defn)
@@ -88,7 +98,15 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
     report = progress or (lambda done, total: None)
     total = len(winds) + 11
     report(0, total)
-    best = optimum(rotor, options, progress=lambda d, n: report(10 * d / n, total))
+    if op.optimal_tsr is not None and op.fine_pitch_deg is not None:
+        best = Optimum(op.optimal_tsr, 0.0, 0.0)           # both set: nothing to optimise
+    else:
+        best = optimum(rotor, options, progress=lambda d, n: report(10 * d / n, total))
+    if op.optimal_tsr is not None or op.fine_pitch_deg is not None:
+        # the definition's operating strategy replaces the optimiser's choice
+        tsr = best.tsr if op.optimal_tsr is None else op.optimal_tsr
+        pitch = best.pitch if op.fine_pitch_deg is None else np.radians(op.fine_pitch_deg)
+        best = Optimum(tsr, pitch, solve(rotor, 8.0, tsr * 8.0 / R, pitch, options=options).cp)
     report(10, total)
     w_min = op.min_rotor_speed_rpm * np.pi / 30
     w_rat = op.rated_rotor_speed_rpm * np.pi / 30
@@ -115,7 +133,15 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
                        "thrust_N": r.thrust, "torque_Nm": r.torque, "cp": r.cp, "ct": r.ct,
                        "converged": r.all_converged})
         report(len(points) + 11, total)
+    warnings = []
+    if abs(v_rated / op.rated_wind_m_s - 1) > RATED_WIND_TOLERANCE:
+        warnings.append(f"the steady BEM reaches rated power at {v_rated:.2f} m/s, the "
+                        f"definition's operation.rated_wind_m_s is {op.rated_wind_m_s:g} m/s "
+                        f"({100 * (v_rated / op.rated_wind_m_s - 1):+.1f} %)")
     summary = {"optimal_tsr": best.tsr, "fine_pitch_deg": float(np.degrees(best.pitch)),
+               "strategy": ("definition" if op.optimal_tsr is not None
+                            or op.fine_pitch_deg is not None else "optimised"),
+               "warnings": warnings,
                "cp_max": best.cp, "rated_wind_m_s": float(v_rated),
                "rated_tsr": float(w_rat * R / v_rated),
                "high_induction": options.high_induction, "tip_radius_m": R}

@@ -32,6 +32,7 @@ from .batch import run_batch
 from .batch_dask import CLUSTERS, check_submit_host, job_cluster
 from .cases import load_cases
 from .cli_args import COUNT, NONNEG, POSITIVE, _number, _range, _writable_dir, _writable_file
+from .cli_import import add_import_parser
 from .cli_vawt import _steady_vawt, _tables, _torque
 from .plots import campbell_plot, power_curve_plot
 from .progress import Bar, say
@@ -101,11 +102,15 @@ def _modal(args) -> int:
             modes = blade_modes(defn.blade, opts, rpm=args.rpm, n_modes=args.n,
                                 layout=defn.layout)
         elif args.component == "tower":
+            if args.tower_model == "none":
+                raise DefinitionError("the tower component needs a tower model", None,
+                                      "--tower-model", "none")
             opts = BodyOptions(model=args.tower_model, n_elements=args.elements,
                                n_modes=args.modes)
             modes = tower_modes(defn, opts, n_modes=args.n)
         else:
-            modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n)
+            modes = turbine_modes(defn, _turbine_options(args), rpm=args.rpm, n_modes=args.n,
+                                  generator=args.generator)
         bar(1, 1)
     result = {"turbine": defn.name, "variant": defn.variant, "component": args.component,
               "model": args.tower_model if args.component == "tower" else args.blade_model,
@@ -121,8 +126,8 @@ def _modal(args) -> int:
 
 
 def _turbine_options(args):
-    return TurbineOptions(blade=BodyOptions(model=args.blade_model),
-                          tower=BodyOptions(model=args.tower_model))
+    tower = None if args.tower_model == "none" else BodyOptions(model=args.tower_model)
+    return TurbineOptions(blade=BodyOptions(model=args.blade_model), tower=tower)
 
 
 def _campbell(args) -> int:
@@ -172,6 +177,8 @@ def _steady(args) -> int:
         _writable_file(args.plot, "--plot")
     with Bar("operating curve", "point", quiet=args.quiet) as bar:
         points, summary = operating_curve(defn, winds, options=opts, progress=bar)
+    for w in summary["warnings"]:
+        print(f"warning: {w}", file=sys.stderr)
     if args.plot:
         power_curve_plot(points, args.plot, title=f"{defn.name} steady operating curve")
     if args.json:
@@ -306,8 +313,12 @@ def build_parser() -> argparse.ArgumentParser:
     modal.add_argument("--variant", help="named variant, e.g. reduced-stiffness")
     modal.add_argument("--blade-model", choices=list(BODY_MODELS.names()), default="cms",
                        help="blade body model")
-    modal.add_argument("--tower-model", choices=["beam", "cms"], default="cms",
-                       help="tower model (tower and turbine components)")
+    modal.add_argument("--tower-model", choices=["beam", "cms", "none"], default="cms",
+                       help="tower model (tower and turbine components; none: the nacelle "
+                            "on a rigid support)")
+    modal.add_argument("--generator", choices=["held", "free"], default="held",
+                       help="turbine: the generator held by the drive (parked or at --rpm) or "
+                            "free to turn (the free-free drivetrain torsion mode)")
     modal.add_argument("--rpm", type=NONNEG, default=0.0, help="rotor speed [rpm] (blade)")
     modal.add_argument("--elements", type=COUNT, help="beam elements (beam/ancf)")
     modal.add_argument("--modes", type=COUNT, help="normal modes of a cms body")
@@ -425,7 +436,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="Dask: workers write into --out directly (the same path on every "
                           "machine); default: results come back to this client")
     bat.set_defaults(func=_batch)
-    for command in sub.choices.values():
+    formats = add_import_parser(sub)
+    for command in [*sub.choices.values(), *formats]:
         command.add_argument("--quiet", action="store_true",
                              help="no progress bars or messages on stderr (warnings and "
                                   "errors are still printed)")

@@ -157,7 +157,8 @@ def test_every_option_has_help_and_the_help_reads_as_a_manual(capsys):
 @pytest.mark.parametrize("argv, option", [
     (["steady", "xrotor", "--wind", "3:10:1"], "--wind"),        # HAWT option on a VAWT
     (["steady", "xrotor", "--plot", "p.png"], "--plot"),
-    (["steady", "iwt-7.5-164", "--tsr", "4:8:1"], "--tsr"),      # VAWT option on a HAWT
+    (["steady", "iwt-7.5-164", "--model", "dms"], "--model"),    # VAWT option on a HAWT
+    (["steady", "xrotor", "--pitch", "0"], "--pitch"),           # HAWT Cp-lambda on a VAWT
     (["tables", "xrotor", "--tsr", "4", "--omega", "0.7", "--out", "t.csv"], "--tsr"),
 ])
 def test_options_of_the_other_turbine_kind_are_refused(argv, option, capsys, tmp_path,

@@ -8,6 +8,7 @@ from .definition.polar_files import load_polar_set
 from .definition.store import list_turbines, load_turbine, resolve, save_turbine
 from .definition.turbine import (
                          Blade,
+                         Drivetrain,
                          Layout,
                          Material,
                          Operation,
@@ -18,6 +19,7 @@ from .definition.turbine import (
 )
 from .errors import DefinitionError
 
-__all__ = ["Blade", "DefinitionError", "Layout", "Material", "Operation", "Polar", "RigidBody",
+__all__ = ["Blade", "DefinitionError", "Drivetrain", "Layout", "Material", "Operation", "Polar",
+           "RigidBody",
            "Tower", "TurbineDefinition", "list_turbines", "load_polar_set", "load_turbine",
            "resolve", "save_turbine"]

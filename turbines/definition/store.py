@@ -21,6 +21,7 @@ from .polar_files import load_polar_set, save_polar_set
 from .tables import read_table, write_table
 from .turbine import (
     Blade,
+    Drivetrain,
     Layout,
     Material,
     Operation,
@@ -35,7 +36,7 @@ from .vawt import build_vawt
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 FORMAT_VERSION = 1
 _TOP_KEYS = {"format_version", "name", "kind", "description", "layout", "operation", "blade",
-             "tower", "rigid_bodies", "variants", "variant"}
+             "tower", "rigid_bodies", "variants", "variant", "drivetrain"}
 _REQUIRED = {"name", "layout", "operation", "blade", "tower", "rigid_bodies"}
 
 
@@ -71,6 +72,9 @@ def load_turbine(turbine: str | os.PathLike, variant: str | None = None) -> Turb
     """
     path = resolve(turbine)
     source = str(path)
+    if path.suffix.lower() in (".fst", ".dat"):
+        raise DefinitionError("an OpenFAST input file, not a turbine definition: convert the "
+                              "deck with flexrotor import openfast MAIN.fst --out DIR", source)
     try:
         raw = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
@@ -145,11 +149,20 @@ def _build(data: dict, folder: Path, source: str, variants: tuple[str, ...]) -> 
     bodies_raw = data["rigid_bodies"]
     _check_keys(bodies_raw, set(bodies_raw or {}), set(), "rigid_bodies", source)
     bodies = {name: RigidBody.from_dict(name, spec, source) for name, spec in bodies_raw.items()}
+    drivetrain = None
+    if data.get("drivetrain") is not None:
+        try:
+            drivetrain = scalars_from_dict(Drivetrain, data["drivetrain"], "drivetrain", source)
+        except DefinitionError as exc:
+            if exc.source is None:
+                raise DefinitionError(str(exc).split(": ", 1)[-1], source, exc.field,
+                                      exc.value) from None
+            raise
     return TurbineDefinition(
         name=_string(data["name"], "name", source),
         description=str(data.get("description", "")),
         layout=layout, operation=operation, blade=blade, tower=tower, rigid_bodies=bodies,
-        variant=data.get("variant"), variants=variants, kind=kind)
+        variant=data.get("variant"), variants=variants, kind=kind, drivetrain=drivetrain)
 
 
 def _string(value: Any, where: str, source: str) -> str:
@@ -226,6 +239,8 @@ def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
                   "materials": {k: _scalars(m) for k, m in defn.tower.materials.items()}},
         "rigid_bodies": {k: b.to_dict() for k, b in defn.rigid_bodies.items()},
     }
+    if defn.drivetrain is not None:
+        data["drivetrain"] = _scalars(defn.drivetrain)
     if defn.variant:
         data["variant"] = defn.variant
     target = folder / "turbine.yaml"
@@ -236,4 +251,6 @@ def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
 
 
 def _scalars(obj) -> dict:
-    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+    """The fields of a scalar dataclass; optional fields left unset (None) are not written."""
+    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)
+            if getattr(obj, f.name) is not None}

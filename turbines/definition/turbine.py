@@ -22,6 +22,9 @@ import pandas as pd
 from ..errors import DefinitionError
 
 FRAMES = ("tower_top", "shaft", "blade_root", "global")
+#: frames in which the HAWT assembly places rigid bodies: tower_top bodies on the nacelle,
+#: shaft bodies on the rotor, except ``generator_stator`` (shaft frame, on the nacelle)
+ASSEMBLED_FRAMES = ("tower_top", "shaft")
 
 
 def _number(value: Any, where: str, source: str, check: str = "any", integer: bool = False):
@@ -138,6 +141,10 @@ class Operation:
     efficiency: float = _num("-", "fraction", "total mechanical and electrical efficiency")
     air_density_kg_m3: float = _num("kg/m^3", "positive", default=1.225)
     gravity_m_s2: float = _num("m/s^2", "nonneg", default=9.81)
+    optimal_tsr: float | None = _num("-", "positive", "below-rated tip-speed ratio (absent: the "
+                                     "Cp-maximising one of the steady BEM)", default=None)
+    fine_pitch_deg: float | None = _num("deg", "any", "below-rated pitch (absent: the "
+                                        "Cp-maximising one)", default=None)
 
     def __post_init__(self):
         if self.min_rotor_speed_rpm > self.rated_rotor_speed_rpm:
@@ -146,6 +153,40 @@ class Operation:
         if not self.cut_in_wind_m_s < self.rated_wind_m_s < self.cut_out_wind_m_s:
             raise DefinitionError("wind speeds must satisfy cut_in < rated < cut_out", None,
                                   "operation.rated_wind_m_s", self.rated_wind_m_s)
+
+
+@dataclass(frozen=True)
+class Drivetrain:
+    """Geared or direct drivetrain between the rotor and the generator (ElastoDyn's
+    DRIVETRAIN block). ``generator_inertia_kgm2`` is about the generator (high-speed) shaft;
+    the rotor side sees it times ``gearbox_ratio``^2. ``shaft_stiffness_nm_rad`` and
+    ``shaft_damping_nms_rad`` are the low-speed-shaft equivalent torsional spring and damper;
+    without a stiffness the shaft is rigid and the generator inertia is added to the rotor."""
+
+    gearbox_ratio: float = _num("-", "positive", "generator speed / rotor speed", default=1.0)
+    generator_inertia_kgm2: float = _num("kg m^2", "nonneg", "about the generator shaft",
+                                         default=0.0)
+    shaft_stiffness_nm_rad: float | None = _num("N m/rad", "positive", "low-speed-shaft "
+                                                "equivalent torsional stiffness", default=None)
+    shaft_damping_nms_rad: float = _num("N m s/rad", "nonneg", "low-speed-shaft equivalent "
+                                        "torsional damping", default=0.0)
+    gearbox_efficiency: float = _num("-", "fraction", "mechanical efficiency of the gearbox",
+                                     default=1.0)
+
+    def __post_init__(self):
+        if self.shaft_stiffness_nm_rad is not None and self.generator_inertia_kgm2 <= 0:
+            raise DefinitionError("a flexible shaft needs the generator inertia it twists "
+                                  "against (> 0)", None, "drivetrain.generator_inertia_kgm2",
+                                  self.generator_inertia_kgm2)
+
+    @property
+    def rotor_side_generator_inertia_kgm2(self) -> float:
+        """Generator inertia seen by the rotor, J_g N^2 [kg m^2]."""
+        return self.generator_inertia_kgm2 * self.gearbox_ratio**2
+
+    @property
+    def flexible(self) -> bool:
+        return self.shaft_stiffness_nm_rad is not None
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,6 +216,10 @@ class RigidBody:
         if frame not in FRAMES:
             raise DefinitionError(f"unknown frame; choose one of {list(FRAMES)}", source,
                                   f"{where}.frame", frame)
+        if frame not in ASSEMBLED_FRAMES:
+            raise DefinitionError(f"a HAWT assembles rigid bodies in the frames "
+                                  f"{list(ASSEMBLED_FRAMES)} only (a blade mass belongs in the "
+                                  "blade structure table)", source, f"{where}.frame", frame)
         cg = _vector(data["cg_m"], 3, f"{where}.cg_m", source)
         inertia = _inertia(data["inertia_kgm2"], f"{where}.inertia_kgm2", source)
         return cls(name, mass, cg, inertia, frame, str(data.get("description", "")))
@@ -314,6 +359,7 @@ class TurbineDefinition:
     variant: str | None = None
     variants: tuple[str, ...] = ()
     kind: str = "hawt"
+    drivetrain: Drivetrain | None = None
 
     def __eq__(self, other):
         return isinstance(other, TurbineDefinition) and all(
@@ -361,5 +407,7 @@ class TurbineDefinition:
             "n_tower_stations": len(self.tower.sections),
             "n_blade_matrix_stations": (0 if self.blade.matrices is None
                                         else len(self.blade.matrices)),
+            "drivetrain": (None if self.drivetrain is None
+                           else dataclasses.asdict(self.drivetrain)),
             "variants": list(self.variants),
         }

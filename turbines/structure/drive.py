@@ -90,7 +90,7 @@ class DriveElement:
 
     def __init__(self, mbs, drive: Drive, default_rpm: float, rotor_node: int,
                  coordinate: int, rotor_marker: int, reaction_marker: int | None, axis,
-                 switchable: bool = False):
+                 switchable: bool = False, coordinate_load: bool = False):
         self.mbs, self.drive, self.default_rpm = mbs, drive, default_rpm
         self.axis = axis
         self.imposed = drive.mode in ("imposed", "parked")
@@ -108,8 +108,13 @@ class DriveElement:
                 markerNumbers=[gc, rc], velocityLevel=velocity,
                 offset=drive.initial_speed(default_rpm) if velocity else 0.0,
                 activeConnector=self.imposed))
+        # ``coordinate_load``: rotor_marker is a MarkerNodeCoordinate of a 1D rotational
+        # node (a generator behind a flexible shaft), loaded by a scalar torque
+        self.coordinate_load = coordinate_load
         if not self.imposed or switchable:
-            self.loads = (mbs.AddLoad(eii.LoadTorqueVector(markerNumber=rotor_marker,
+            self.loads = (mbs.AddLoad(eii.LoadCoordinate(markerNumber=rotor_marker, load=0.0))
+                          if coordinate_load else
+                          mbs.AddLoad(eii.LoadTorqueVector(markerNumber=rotor_marker,
                                                            loadVector=[0.0, 0.0, 0.0])),)
             if reaction_marker is not None:
                 self.loads += (mbs.AddLoad(eii.LoadTorqueVector(markerNumber=reaction_marker,
@@ -126,7 +131,10 @@ class DriveElement:
     def set_resistant_torque(self, torque_nm: float) -> None:
         self.resistant = float(torque_nm)
         a = np.asarray(self.axis(), float)
-        self.mbs.SetLoadParameter(self.loads[0], "loadVector", list(-self.resistant * a))
+        if self.coordinate_load:
+            self.mbs.SetLoadParameter(self.loads[0], "load", -self.resistant)
+        else:
+            self.mbs.SetLoadParameter(self.loads[0], "loadVector", list(-self.resistant * a))
         if len(self.loads) > 1:
             self.mbs.SetLoadParameter(self.loads[1], "loadVector", list(self.resistant * a))
 

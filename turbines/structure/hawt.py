@@ -91,7 +91,12 @@ CHANNELS = ChannelSet([
     Channel("rotorAzimuth", "rad", "azimuth of blade 1 (0 up, clockwise seen from upwind)"),
     Channel("driveTorque", "N m", "torque the rotor delivers to the drive (+ = power out)"),
     Channel("generatorTorque", "N m", "generator torque (the drive torque)"),
-    Channel("generatorPower", "W", "drive torque times rotor speed"),
+    Channel("generatorPower", "W", "drive torque times rotor speed (generator speed, low-speed "
+            "side, behind a flexible shaft)"),
+    Channel("generatorSpeed", "rad/s", "generator (high-speed-shaft) speed: the gearbox ratio "
+            "times the rotor speed, or the generator's own behind a flexible shaft"),
+    Channel("shaftTwist", "rad", "rotor minus generator angle, low-speed side (0 without a "
+            "flexible drivetrain)"),
     Channel("azimuth_*", "rad", "azimuth of blade k"),
     Channel("pitch_*", "rad", "pitch angle of blade k"),
     Channel("tipDeflection_*", "m", "tip displacement of blade k along axis a (blade root)"),
@@ -163,6 +168,11 @@ class TurbineModel(SimulationModel):
         # ---------------------------------------------------------- rotor (hub + generator rotor)
         rparts = [(b.mass_kg, b.cg_m, b.inertia_kgm2) for k, b in defn.rigid_bodies.items()
                   if b.frame == "shaft" and k != "generator_stator"]
+        dt = defn.drivetrain
+        if dt is not None and not dt.flexible and dt.generator_inertia_kgm2 > 0:
+            # a rigid shaft: the geared generator is rotor inertia J_g N^2 about the shaft
+            rparts.append((0.0, np.zeros(3),
+                           np.diag([dt.rotor_side_generator_inertia_kgm2, 0.0, 0.0])))
         self.rotor_node = mbs.AddNode(eii.NodeRigidBodyRxyz(
             referenceCoordinates=[*list(hub), 0.0, 0.0, 0.0],
             initialVelocities=[0.0, 0.0, 0.0, omega0, 0.0, 0.0]))
@@ -178,9 +188,17 @@ class TurbineModel(SimulationModel):
         self.shaft_joint = mbs.AddObject(eii.GenericJoint(markerNumbers=[bearing, rotor_marker],
                                                           constrainedAxes=[1, 1, 1, 0, 1, 1]))
         nacelle_node = self.nacelle_node
-        self.drive = DriveElement(mbs, rotor, self._rated_rpm, self.rotor_node, 3, rotor_marker,
-                                  nac_marker, lambda: self._out(nacelle_node, "RotationMatrix")
-                                  .reshape(3, 3)[:, 0])
+        self.generator_node = None
+        self.gearbox_ratio = 1.0 if dt is None else dt.gearbox_ratio
+        drive_node, drive_coordinate, drive_marker = self.rotor_node, 3, rotor_marker
+        if dt is not None and dt.flexible:
+            drive_node, drive_marker = self._flexible_shaft(dt, omega0)
+            drive_coordinate = 0
+        self.drive = DriveElement(mbs, rotor, self._rated_rpm, drive_node, drive_coordinate,
+                                  drive_marker, nac_marker,
+                                  lambda: self._out(nacelle_node, "RotationMatrix")
+                                  .reshape(3, 3)[:, 0],
+                                  coordinate_load=drive_node != self.rotor_node)
         # ---------------------------------------------------------- blades on pitch bearings
         blade = defn.blade
         arcs = options.load_stations
@@ -365,6 +383,13 @@ class TurbineModel(SimulationModel):
         q = self.shaft_torque()
         ch = {"time": t, "rotorSpeed": omega, "rotorAzimuth": phi % (2 * np.pi),
               "driveTorque": q, "generatorTorque": q, "generatorPower": q * omega}
+        ch["generatorSpeed"], ch["shaftTwist"] = omega * self.gearbox_ratio, 0.0
+        if self.generator_node is not None:
+            w_gen = self.drive_speed()
+            ch["generatorPower"] = q * w_gen
+            ch["generatorSpeed"] = w_gen * self.gearbox_ratio
+            gen_angle = np.ravel(self._out(self.generator_node, "Coordinates"))[0]
+            ch["shaftTwist"] = phi - float(gen_angle)
         pitch = np.radians(self._pitch(t))
         top_now = self._out(self.nacelle_node, "Position")
         blade_sums = []
@@ -506,8 +531,31 @@ class TurbineModel(SimulationModel):
     def _before_run(self):
         self._top_reference_setup()
 
+    def _flexible_shaft(self, dt, omega0: float):
+        """The generator as a 1D rotational inertia J_g N^2 (low-speed side) on the rotor's
+        spin coordinate through the shaft's torsional spring and damper; returns its node and
+        coordinate marker, which the drive then holds or loads."""
+        mbs = self.mbs
+        gen = mbs.AddNode(eii.Node1D(referenceCoordinates=[0.0], initialVelocities=[omega0]))
+        mbs.AddObject(eii.ObjectRotationalMass1D(nodeNumber=gen,
+                                                 inertia=dt.rotor_side_generator_inertia_kgm2))
+        gm = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gen, coordinate=0))
+        rm = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=3))
+        self.shaft_spring = mbs.AddObject(eii.CoordinateSpringDamper(
+            markerNumbers=[rm, gm], stiffness=dt.shaft_stiffness_nm_rad,
+            damping=dt.shaft_damping_nms_rad))
+        self.generator_node = gen
+        return gen, gm
+
+    def drive_speed(self) -> float:
+        """Speed [rad/s] the drive sees: the generator's (low-speed side) behind a flexible
+        shaft, else the rotor's."""
+        if self.generator_node is None:
+            return self.rotor_speed()
+        return float(np.ravel(self._out(self.generator_node, "Coordinates_t"))[0])
+
     def _before_step(self, t, h):
-        self.drive.before_step(t, h, self.rotor_speed())
+        self.drive.before_step(t, h, self.drive_speed())
 
     def channel_units(self, columns) -> dict:
         return channel_units(columns)

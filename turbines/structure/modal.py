@@ -188,16 +188,25 @@ class TurbineMode:
 
 
 def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
-                  settle_s: float = 8.0) -> list[TurbineMode]:
+                  settle_s: float = 8.0, generator: str = "held") -> list[TurbineMode]:
     """Modes of the complete turbine, parked (rpm = 0) or linearised at steady rotation.
 
     Multi-blade labels: a blade-dominated mode is ``collective`` when the three blades move in
     phase, otherwise a whirl: ``FW`` when the blade phases advance with the rotation, ``BW``
     against it; its fixed-frame frequency is f + Omega / 2 pi (FW) or f - Omega / 2 pi (BW).
     At standstill FW and BW coincide and the pair is labelled ``cyclic``.
+
+    ``generator``: ``held`` (parked or at imposed speed: the drive's constraint holds the
+    generator, or the rotor without a flexible drivetrain) or ``free`` (no torque: the rotor
+    and generator are free to turn, the drivetrain torsion mode is the free-free one, as
+    OpenFAST linearises with a generator torque of zero slope).
     """
     base = options or TurbineOptions()
+    if generator not in ("held", "free"):
+        raise ValueError(f"generator must be 'held' or 'free', got {generator!r}")
     rotor = Drive("parked") if rpm == 0 else Drive("imposed", rpm)
+    if generator == "free":
+        rotor = Drive("free", rpm)
     opts = TurbineOptions(**{**base.__dict__, "rotor": rotor, "gravity": base.gravity})
     model = TurbineModel(defn, opts)
     if rpm:
@@ -205,13 +214,13 @@ def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
         state = model.mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
         model.mbs.systemData.SetSystemState(state, exu.ConfigurationType.Initial)
     mbs = model.mbs
-    M = system_matrices(mbs)[0]
+    M, K = system_matrices(mbs)[:2]
     wn, zeta, disp = complex_modes(mbs, [], n_modes + 4)
     omega = rpm * np.pi / 30
     out = []
     for k in range(len(wn)):
         v = disp[:, k]
-        label, shift = _turbine_label(model, M, v)
+        label, shift = _turbine_label(model, M, v, K)
         f = wn[k] / (2 * np.pi)
         out.append((label, f, f + shift * omega / (2 * np.pi), zeta[k]))
     out = [o for o in out if o[0] != "rotor rotation"][:n_modes]
@@ -224,8 +233,8 @@ def turbine_modes(defn, options=None, rpm: float = 0.0, n_modes: int = 14,
         key = tuple(parts)
         count[key] = count.get(key, 0) + 1
         n = (count[key] + 1) // 2 if parts[-1] == "cyclic" else count[key]
-        fixed.append(" ".join([*parts[:-1], str(n), parts[-1]]) if parts[0] != "tower"
-                     else f"{label} {n}")
+        fixed.append(" ".join([*parts[:-1], str(n), parts[-1]])
+                     if parts[0] not in ("tower", "drivetrain") else f"{label} {n}")
     return [TurbineMode(n, float(f), float(ff), float(z)) for n, (_, f, ff, z) in zip(fixed, out)]
 
 
@@ -234,7 +243,13 @@ def _energy(M, v, idx):
     return float(np.real(np.conj(v[idx]) @ M[np.ix_(idx, idx)] @ v[idx]))
 
 
-def _turbine_label(model, M, v):
+#: share of a mode's strain energy in the drivetrain shaft above which it is labelled a
+#: drivetrain torsion mode (the NREL 5 MW's 0.62 Hz mode, parked, is mostly collective edge
+#: motion by kinetic energy, but 61 % of its strain energy is in the shaft)
+SHAFT_ENERGY_SHARE = 0.3
+
+
+def _turbine_label(model, M, v, K=None):
     mbs = model.mbs
     blade_e, blade_amp, fams = [], [], []
     for _k, body in enumerate(model.blades):
@@ -250,19 +265,34 @@ def _turbine_label(model, M, v):
     e_tower = _energy(M, v, tower_idx)
     rotor_idx = list(mbs.systemData.GetNodeLTGODE2(model.rotor_node))
     e_rotor = _energy(M, v, rotor_idx)
+    twist = False
+    if model.generator_node is not None:
+        # generator behind a flexible shaft: the rotor twisting against it is the drivetrain
+        # torsion mode, the rotor and generator turning together a rigid rotation
+        g = mbs.systemData.GetNodeLTGODE2(model.generator_node)[0]
+        e_rotor += _energy(M, v, [g])
+        r, q = v[rotor_idx[3]], v[g]
+        twist = abs(r - q) > 0.1 * max(abs(r), abs(q))
+        if K is not None:
+            k_shaft = mbs.GetObjectParameter(model.shaft_spring, "stiffness")
+            e_total = abs(np.real(np.conj(v) @ K @ v))
+            if twist and k_shaft * abs(r - q) ** 2 > SHAFT_ENERGY_SHARE * e_total:
+                return "drivetrain torsion", 0.0
     e_blades = sum(blade_e)
+    if all(f == "rigid" for f in fams):      # rigid blades turn with the rotor
+        e_rotor, e_blades = e_rotor + e_blades, 0.0
     if e_tower >= max(e_blades, e_rotor):
         t = model.tower.body if model.tower is not None else None
         fam = _tower_family(mbs, t, v) if t is not None else "nacelle"
         return f"tower {fam}", 0.0
     if e_rotor > e_blades:
-        return "rotor rotation", 0.0
+        return ("drivetrain torsion" if twist else "rotor rotation"), 0.0
     fam = max(set(fams), key=fams.count)
     a = np.array(blade_amp)
     psi = np.array([p for p, _ in model._root0])
     if abs(a.sum()) > 0.8 * np.abs(a).sum():
         return f"{fam} collective", 0.0
-    if model.options.rotor.mode == "parked":
+    if model.options.rotor.mode == "parked" or model._omega0 == 0:
         return f"{fam} cyclic", 0.0
     fw = abs((a * np.exp(-1j * psi)).sum())      # amplitude pattern advancing with azimuth
     bw = abs((a * np.exp(1j * psi)).sum())
@@ -270,6 +300,8 @@ def _turbine_label(model, M, v):
 
 
 def _body_coordinates(mbs, body):
+    if getattr(body, "model", None) == "rigid":
+        return list(mbs.systemData.GetNodeLTGODE2(body.node))
     if isinstance(body, CmsBody):
         return list(mbs.systemData.GetNodeLTGODE2(body.node)) + \
             list(mbs.systemData.GetNodeLTGODE2(body.modal_node))
@@ -281,7 +313,9 @@ def _body_coordinates(mbs, body):
 
 def _blade_shape(mbs, body, M, v):
     """Family of a blade's share of a mode and a complex amplitude of it (the dominant FE
-    shape component at the tip, in the blade frame)."""
+    shape component at the tip, in the blade frame). A rigid blade has no shape of its own."""
+    if getattr(body, "model", None) == "rigid":
+        return "rigid", 0.0
     fam = family(mbs, body, M, v, BLADE_PARTS)
     axis = {"edge": 0, "flap": 1, "axial": 2, "torsion": 5}[fam]
     if isinstance(body, CmsBody):

@@ -1,0 +1,1 @@
+"""Importers of other tools' turbine models into this package's definition format."""
