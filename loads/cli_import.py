@@ -1,6 +1,7 @@
-"""``flexrotor import openfast MAIN.fst --out DIR``: an OpenFAST deck as a definition folder
-(``turbines.importers.openfast``), its rated wind speed from the steady BEM, and a
-PROVENANCE.md listing the source files and every assumption."""
+"""``flexrotor import openfast MAIN.fst --out DIR`` and ``flexrotor import windio FILE.yaml
+--out DIR``: another tool's model as a definition folder (``turbines.importers``), its rated
+wind speed from the steady BEM, and a PROVENANCE.md listing the source files and every
+assumption."""
 from __future__ import annotations
 
 import dataclasses
@@ -11,6 +12,7 @@ from pathlib import Path
 from aero.operating import operating_curve
 from turbines import DefinitionError, load_turbine, save_turbine
 from turbines.importers.openfast import import_openfast
+from turbines.importers.windio import import_windio
 
 from .cli_args import POSITIVE, _writable_dir
 from .progress import Bar
@@ -39,17 +41,70 @@ def add_import_parser(sub) -> list:
     of.add_argument("--force", action="store_true", help="overwrite a definition in --out")
     of.add_argument("--json", action="store_true", help="print the summary as JSON")
     of.set_defaults(func=_import_openfast)
-    return [of]
+    wi = kinds.add_parser("windio", help="windIO v2 turbine file (IEA reference turbines)")
+    wi.add_argument("file", help="windIO turbine YAML")
+    wi.add_argument("--out", required=True, help="definition folder to write")
+    wi.add_argument("--name", help="turbine name (default: the file's name field)")
+    wi.add_argument("--efficiency", type=POSITIVE, default=1.0,
+                    help="total drivetrain and generator efficiency (windIO gives none; 1)")
+    wi.add_argument("--rated-wind", type=POSITIVE,
+                    help="rated wind [m/s] (default: where the steady BEM reaches rated power)")
+    wi.add_argument("--no-validate", action="store_true",
+                    help="skip the schema check with the windio package")
+    wi.add_argument("--force", action="store_true", help="overwrite a definition in --out")
+    wi.add_argument("--json", action="store_true", help="print the summary as JSON")
+    wi.set_defaults(func=_import_windio)
+    return [of, wi]
 
 
-def _import_openfast(args) -> int:
+def _out_dir(args):
     out = _writable_dir(args.out, "--out")
     if (out / "turbine.yaml").exists() and not args.force:
         raise DefinitionError("holds a definition already; use --force to overwrite it", None,
                               "--out", str(out))
+    return out
+
+
+def _import_openfast(args) -> int:
+    out = _out_dir(args)
     imp = import_openfast(args.fst, name=args.name, beamdyn=args.beamdyn, discon=args.discon,
                           cut_in_m_s=args.cut_in, cut_out_m_s=args.cut_out,
                           rated_wind_m_s=args.rated_wind)
+    return _finish(args, out, imp, f"flexrotor import openfast {Path(args.fst).name}")
+
+
+def _import_windio(args) -> int:
+    out = _out_dir(args)
+    checked = False
+    if not args.no_validate:
+        checked = _validate_windio(args.file)
+    imp = import_windio(args.file, name=args.name, rated_wind_m_s=args.rated_wind,
+                        efficiency=args.efficiency)
+    imp.notes.insert(0, "validated against the windIO turbine schema (windio package)" if checked
+                     else "not validated: the windio package is not installed (pip install "
+                          "'flexrotor[windio]') or --no-validate")
+    return _finish(args, out, imp, f"flexrotor import windio {Path(args.file).name}")
+
+
+def _validate_windio(path) -> bool:
+    """Check the file against windIO's turbine schema when the windio package is installed."""
+    try:
+        import windIO
+    except ImportError:
+        return False
+    if not Path(path).is_file():
+        raise DefinitionError("windIO file not found", str(path))
+    try:
+        windIO.validate(str(path), schema_type="turbine/turbine_schema")
+    except Exception as exc:        # jsonschema.ValidationError and YAML errors
+        where = ".".join(str(p) for p in getattr(exc, "absolute_path", [])) or None
+        message = str(getattr(exc, "message", exc)).splitlines()[0][:200]
+        raise DefinitionError(f"not a valid windIO turbine file: {message}", str(path),
+                              where) from None
+    return True
+
+
+def _finish(args, out, imp, command) -> int:
     defn = imp.definition
     if args.rated_wind is None:
         with Bar("rated wind", "point", quiet=args.quiet) as bar:
@@ -60,7 +115,7 @@ def _import_openfast(args) -> int:
         imp.notes.append(f"operation: rated wind {op.rated_wind_m_s:g} m/s, where the steady "
                          "BEM (rigid rotor) reaches rated power")
     save_turbine(defn, out)
-    atomic_write_bytes(out / "PROVENANCE.md", _provenance(args.fst, imp).encode())
+    atomic_write_bytes(out / "PROVENANCE.md", _provenance(command, imp).encode())
     loaded = load_turbine(out)            # what was written reads back as a definition
     s = loaded.summary()
     if args.json:
@@ -72,9 +127,9 @@ def _import_openfast(args) -> int:
     return 0
 
 
-def _provenance(fst, imp) -> str:
-    lines = [f"# {imp.definition.name}: imported from an OpenFAST deck", "",
-             f"`flexrotor import openfast {Path(fst).name}` read these files (SHA-256):", ""]
+def _provenance(command, imp) -> str:
+    lines = [f"# {imp.definition.name}: imported", "",
+             f"`{command}` read these files (SHA-256):", ""]
     for p in dict.fromkeys(imp.sources):
         digest = hashlib.sha256(Path(p).read_bytes()).hexdigest()[:16]
         lines.append(f"- `{p}` ({digest})")
