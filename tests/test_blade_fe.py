@@ -31,6 +31,18 @@ def test_uniform_cantilever_analytic():
     np.testing.assert_allclose(np.unique(np.round(f, 6))[:2], beta**2 / (2 * np.pi), rtol=1e-5)
 
 
+def test_shear_rigid_sections_are_euler_bernoulli_whatever_the_shear_stiffness():
+    """A soft shear stiffness (GA L^2 / EI = 20) lowers the first mode by about 1 %;
+    shear_rigid leaves the flexibility out and gives the Euler-Bernoulli frequencies."""
+    soft = uniform_table(1.0, ga=20.0, j=1e-8)
+    f_t, _ = straight(20, table=soft).modes(n=4)
+    f_eb, _ = straight(20, table=dataclasses.replace(soft, shear_rigid=True)).modes(n=4)
+    beta = np.array([1.875104, 4.694091])
+    np.testing.assert_allclose(np.unique(np.round(f_eb, 6))[:2], beta**2 / (2 * np.pi),
+                               rtol=1e-5)
+    assert f_t[0] < 0.995 * f_eb[0]
+
+
 def test_timoshenko_shear_matches_closed_form_static_deflection():
     """Tip deflection of a cantilever with shear: P L^3 / 3EI + P L / kGA (exact)."""
     L, EI, GA, P = 2.0, 3.0, 50.0, 1.0

@@ -205,3 +205,57 @@ def test_info_on_an_openfast_file_points_to_the_importer(capsys):
     assert main(["info", str(DECK / "onshore" / "NREL5MW_ED_Onshore.dat")]) == 2
     err = capsys.readouterr().err
     assert "flexrotor import openfast" in err and "invalid YAML" not in err
+
+
+def test_damping_in_the_definition_reaches_the_modes_and_a_run_option_overrides_it(nrel,
+                                                                                   tmp_path):
+    """ElastoDyn's BldFlDmp 0.477465 % becomes blade.damping.flap; the modes carry it unless
+    the run's BodyOptions says otherwise; an unknown family is refused."""
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.modal import blade_modes
+    defn, out = nrel
+    assert defn.blade.damping == {"flap": 0.00477465, "edge": 0.00477465}
+    assert defn.tower.damping == {"fore-aft": 0.01, "side-side": 0.01}
+    modes = {m.label: m.damping_ratio for m in blade_modes(defn.blade, BodyOptions(model="cms"),
+                                                           n_modes=4)}
+    assert modes["flap 1"] == pytest.approx(0.00477465, rel=0.02)
+    assert modes["edge 1"] == pytest.approx(0.00477465, rel=0.02)
+    own = {m.label: m.damping_ratio for m in blade_modes(
+        defn.blade, BodyOptions(model="cms", damping={"flap": 0.02}), n_modes=4)}
+    assert own["flap 1"] == pytest.approx(0.02, rel=0.02)
+    assert own["edge 1"] == pytest.approx(0.00477465, rel=0.02)
+    folder = tmp_path / "t"
+    shutil.copytree(out, folder)
+    y = folder / "turbine.yaml"
+    y.write_text(y.read_text().replace("  damping:\n    flap:", "  damping:\n    flapp:", 1))
+    with pytest.raises(DefinitionError, match=r"blade\.damping\.flapp"):
+        load_turbine(folder)
+
+
+def test_euler_bernoulli_option_against_the_reference_beam_without_shear(nrel):
+    """BodyOptions(shear_rigid=True): the cms blade against the independent reference beam
+    with its shear stiffness made 1e6 times larger (its Euler-Bernoulli limit)."""
+    import dataclasses
+
+    from reference_beam import ReferenceBeam, blade_axis, labelled
+
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.modal import blade_modes
+    defn, _ = nrel
+    st = defn.blade.structure.copy()
+    st[["ga_flap_n", "ga_edge_n"]] *= 1e6
+    geo = defn.blade.geometry.copy()            # straight: arc along the pitch axis
+    geo["arc_m"] = geo["z_m"] * defn.blade.arc_length_m / geo["z_m"].iloc[-1]
+    stiff = dataclasses.replace(defn.blade, structure=st, geometry=geo)
+    ref = ReferenceBeam(blade_axis(stiff, 400))
+    f, v = ref.frequencies(8)
+    ref_l = labelled(f, v, ref)
+    eb = {m.label: m.frequency_hz for m in blade_modes(
+        defn.blade, BodyOptions(model="cms", shear_rigid=True), n_modes=6)}
+    timo = {m.label: m.frequency_hz for m in blade_modes(defn.blade, BodyOptions(model="cms"),
+                                                         n_modes=6)}
+    for name in ("flap 1", "edge 1", "flap 2"):
+        assert eb[name] == pytest.approx(ref_l[name], rel=0.01), name
+        assert eb[name] > timo[name]
+    with pytest.raises(DefinitionError, match="shear_rigid"):
+        BodyOptions(model="beam", shear_rigid=True)

@@ -13,6 +13,11 @@ from __future__ import annotations
 
 from .tables import Column, TableSpec
 
+#: mode families whose modal damping ratio a definition may give (``blade.damping``,
+#: ``tower.damping``); the body models meet them at each family's first mode
+BLADE_DAMPING_FAMILIES = ("flap", "edge", "torsion", "axial", "other")
+TOWER_DAMPING_FAMILIES = ("fore-aft", "side-side", "torsion", "axial", "other")
+
 BLADE_STRUCTURE = TableSpec(
     name="blade structure",
     station="r_m",

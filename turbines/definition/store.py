@@ -29,6 +29,7 @@ from .turbine import (
     Tower,
     TurbineDefinition,
     _check_keys,
+    damping_ratios,
     scalars_from_dict,
 )
 from .vawt import build_vawt
@@ -177,7 +178,7 @@ def _file(spec: Mapping, key: str, folder: Path, where: str, source: str) -> Pat
 
 
 def _load_blade(spec: Any, folder: Path, source: str) -> Blade:
-    _check_keys(spec, {"structure", "geometry", "polars", "matrices"},
+    _check_keys(spec, {"structure", "geometry", "polars", "matrices", "damping"},
                 {"structure", "geometry", "polars"}, "blade", source)
     structure = read_table(_file(spec, "structure", folder, "blade", source),
                            schema.BLADE_STRUCTURE)
@@ -194,11 +195,15 @@ def _load_blade(spec: Any, folder: Path, source: str) -> Blade:
                 raise DefinitionError(f"polar not in the polar index ({len(known)} polars)",
                                       str(_file(spec, "geometry", folder, "blade", source)),
                                       f"airfoil[row {i + 1}]", name)
-    return Blade(structure=structure, geometry=geometry, polars=polars, matrices=matrices)
+    damping = None if spec.get("damping") is None else damping_ratios(
+        spec["damping"], schema.BLADE_DAMPING_FAMILIES, "blade.damping", source)
+    return Blade(structure=structure, geometry=geometry, polars=polars, matrices=matrices,
+                 damping=damping)
 
 
 def _load_tower(spec: Any, folder: Path, source: str) -> Tower:
-    _check_keys(spec, {"sections", "materials"}, {"sections", "materials"}, "tower", source)
+    _check_keys(spec, {"sections", "materials", "damping"}, {"sections", "materials"}, "tower",
+                source)
     path = _file(spec, "sections", folder, "tower", source)
     sections = read_table(path, schema.TOWER)
     mats_raw = spec["materials"]
@@ -210,7 +215,9 @@ def _load_tower(spec: Any, folder: Path, source: str) -> Tower:
             raise DefinitionError(f"material not declared in {source} tower.materials "
                                   f"({sorted(materials)})", str(path), f"material[row {i + 1}]",
                                   name)
-    return Tower(sections=sections, materials=materials)
+    damping = None if spec.get("damping") is None else damping_ratios(
+        spec["damping"], schema.TOWER_DAMPING_FAMILIES, "tower.damping", source)
+    return Tower(sections=sections, materials=materials, damping=damping)
 
 
 def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
@@ -228,6 +235,8 @@ def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
     if defn.blade.matrices is not None:
         write_table(defn.blade.matrices, folder / "blade" / "matrices.csv", schema.BLADE_MATRICES)
         blade["matrices"] = "blade/matrices.csv"
+    if defn.blade.damping is not None:
+        blade["damping"] = dict(defn.blade.damping)
     save_polar_set(defn.blade.polars, folder / "polars")
     write_table(defn.tower.sections, folder / "tower" / "sections.csv", schema.TOWER)
     data = {
@@ -236,7 +245,8 @@ def save_turbine(defn: TurbineDefinition, folder: str | os.PathLike) -> Path:
         "layout": _scalars(defn.layout), "operation": _scalars(defn.operation),
         "blade": blade,
         "tower": {"sections": "tower/sections.csv",
-                  "materials": {k: _scalars(m) for k, m in defn.tower.materials.items()}},
+                  "materials": {k: _scalars(m) for k, m in defn.tower.materials.items()},
+                  **({} if defn.tower.damping is None else {"damping": dict(defn.tower.damping)})},
         "rigid_bodies": {k: b.to_dict() for k, b in defn.rigid_bodies.items()},
     }
     if defn.drivetrain is not None:

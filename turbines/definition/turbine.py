@@ -236,6 +236,23 @@ class RigidBody:
                 and self.name == other.name)
 
 
+def damping_ratios(value, families, where: str, source: str) -> dict[str, float]:
+    """A ``{family: ratio}`` mapping of modal damping ratios (0 <= ratio < 1)."""
+    if not isinstance(value, Mapping):
+        raise DefinitionError("expected a mapping of mode family to damping ratio", source,
+                              where, value)
+    out = {}
+    for fam, ratio in value.items():
+        if fam not in families:
+            raise DefinitionError(f"unknown mode family; choose from {list(families)}", source,
+                                  f"{where}.{fam}", ratio)
+        r = _number(ratio, f"{where}.{fam}", source, "nonneg")
+        if r >= 1:
+            raise DefinitionError("a damping ratio must be < 1", source, f"{where}.{fam}", r)
+        out[fam] = r
+    return out
+
+
 def _vector(value, n, where, source) -> np.ndarray:
     if not isinstance(value, (list, tuple)) or len(value) != n:
         raise DefinitionError(f"expected a list of {n} numbers", source, where, value)
@@ -282,9 +299,11 @@ class Blade:
     geometry: pd.DataFrame
     polars: tuple[Polar, ...]
     matrices: pd.DataFrame | None = None
+    #: modal damping ratios [-] per family (``flap``, ``edge``, ...); None: the package's
+    damping: dict[str, float] | None = None
 
     def __eq__(self, other):
-        if not isinstance(other, Blade):
+        if not isinstance(other, Blade) or self.damping != other.damping:
             return False
         same_m = (self.matrices is None and other.matrices is None) or (
             self.matrices is not None and other.matrices is not None
@@ -329,10 +348,12 @@ class Tower:
 
     sections: pd.DataFrame
     materials: dict[str, Material]
+    #: modal damping ratios [-] per family (``fore-aft``, ``side-side``, ...); None: default
+    damping: dict[str, float] | None = None
 
     def __eq__(self, other):
         return (isinstance(other, Tower) and self.sections.equals(other.sections)
-                and self.materials == other.materials)
+                and self.materials == other.materials and self.damping == other.damping)
 
     @property
     def height_m(self) -> float:

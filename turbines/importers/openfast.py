@@ -186,7 +186,10 @@ def _tower(ed: FastFile, edt: FastFile, ad: FastFile, notes):
                  "gives ElastoDyn's bending stiffness; mass per length from ElastoDyn (effective "
                  f"density {np.mean(m / area):.0f} kg/m^3 incl. flanges and paint); GJ = 2 G I, "
                  "kGA = 0.5 G A (thin tube)")
-    return Tower(validate_frame(sections, schema.TOWER, str(edt.path)), {"steel": STEEL})
+    damping = {"fore-aft": edt.number("TwrFADmp(1)") / 100,
+               "side-side": edt.number("TwrSSDmp(1)") / 100}
+    return Tower(validate_frame(sections, schema.TOWER, str(edt.path)), {"steel": STEEL},
+                 damping)
 
 
 def _bodies(ed: FastFile, notes):
@@ -255,8 +258,13 @@ def import_openfast(fst, name: str | None = None, beamdyn=None, discon=None,
         return np.interp(r, aero_nodes[:, 0], aero_nodes[:, 5])
     geometry = _geometry(adb, polars, pitch_axis)
     structure = _blade_structure(edb, length, chord_at, beamdyn, notes)
-    blade = Blade(structure=structure, geometry=geometry, polars=tuple(polars))
+    blade = Blade(structure=structure, geometry=geometry, polars=tuple(polars),
+                  damping={"flap": edb.number("BldFlDmp(1)") / 100,
+                           "edge": edb.number("BldEdDmp(1)") / 100})
     tower = _tower(ed, edt, ad, notes)
+    notes.append("damping: ElastoDyn's first flap and edge mode (BldFlDmp(1), BldEdDmp(1)) and "
+                 "tower fore-aft and side-side (TwrFADmp(1), TwrSSDmp(1)) ratios as the "
+                 "families' ratios")
     tilt = -ed.number("ShftTilt")
     over = -ed.number("OverHang")            # along the shaft, upwind positive
     shaft_height = ed.number("Twr2Shft") + over * math.sin(math.radians(tilt))

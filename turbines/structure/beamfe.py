@@ -58,6 +58,8 @@ class SectionTable:
     inertia_x: np.ndarray
     inertia_y: np.ndarray
     shear_offset: np.ndarray | None = None
+    #: Euler-Bernoulli: no shear flexibility (``ga_x``, ``ga_y`` ignored)
+    shear_rigid: bool = False
 
     def at(self, s: float) -> dict:
         """Properties at arc ``s`` [m] (linear between stations)."""
@@ -127,8 +129,8 @@ class BeamFE:
             dx, dy = -p["sc"][0], -p["sc"][1]
             H[5, 0] += -dy
             H[5, 1] += dx
-            C = np.diag([1 / p["ga_x"], 1 / p["ga_y"], 1 / p["ea"], 1 / p["ei_x"], 1 / p["ei_y"],
-                         1 / p["gj"]])
+            shear = (0.0, 0.0) if self.sections.shear_rigid else (1 / p["ga_x"], 1 / p["ga_y"])
+            C = np.diag([*shear, 1 / p["ea"], 1 / p["ei_x"], 1 / p["ei_y"], 1 / p["gj"]])
             flex += w * L * H.T @ C @ H
             N, G = _shape(xi, L)
             m += w * L * N.T @ _section_mass(p["mass"], p["d"], p["inertia_x"], p["inertia_y"]) @ N
@@ -245,31 +247,34 @@ def _shape(xi: float, L: float):
 
 
 # ---------------------------------------------------------------------- builders
-def blade_sections(blade, shear_centre: bool = True) -> tuple[SectionTable, object]:
+def blade_sections(blade, shear_centre: bool = True,
+                   shear_rigid: bool = False) -> tuple[SectionTable, object]:
     """Section table of a blade at its own structural stations, and the stations' geometry;
     without ``shear_centre`` the shear centre is put at the elastic centre (torsion about the
-    elastic axis, as in Exudyn's geometrically exact beam)."""
+    elastic axis, as in Exudyn's geometrically exact beam); ``shear_rigid``: Euler-Bernoulli."""
     st = structural_stations(blade)
     table = SectionTable(arc=st.arc, ea=st.ea, ei_x=st.ei_flap, ei_y=st.ei_edge, gj=st.gj,
                          ga_x=st.ga_edge, ga_y=st.ga_flap, mass=st.mass,
                          mass_offset=st.mass_offset, inertia_x=st.inertia_x,
                          inertia_y=st.inertia_y,
-                         shear_offset=st.shear_offset if shear_centre else None)
+                         shear_offset=st.shear_offset if shear_centre else None,
+                         shear_rigid=shear_rigid)
     return table, st
 
 
 def blade_fe(blade, n_elements: int = 30, spacing: str = "uniform",
-             shear_centre: bool = True) -> BeamFE:
+             shear_centre: bool = True, shear_rigid: bool = False) -> BeamFE:
     """Beam FE of a blade in the blade-root frame (pitch 0); node arcs uniform or ``"tip"``
-    (refined towards the tip); ``shear_centre`` as in :func:`blade_sections`."""
-    table, _ = blade_sections(blade, shear_centre)
+    (refined towards the tip); ``shear_centre`` and ``shear_rigid`` as in
+    :func:`blade_sections`."""
+    table, _ = blade_sections(blade, shear_centre, shear_rigid)
     u = np.linspace(0.0, 1.0, n_elements + 1)
     arc = blade.arc_length_m * (np.sin(0.5 * np.pi * u) if spacing == "tip" else u)
     nodes = structural_stations(blade, arc)
     return BeamFE(position=nodes.position, frame=nodes.r_ec, arc=arc, sections=table)
 
 
-def tower_fe(tower, n_elements: int = 20, top_mass=None) -> BeamFE:
+def tower_fe(tower, n_elements: int = 20, top_mass=None, shear_rigid: bool = False) -> BeamFE:
     """Beam FE of a tower in the global frame (base at the origin, z up); nodes at every table
     height plus ``n_elements`` uniform ones.
 
@@ -292,7 +297,7 @@ def tower_fe(tower, n_elements: int = 20, top_mass=None) -> BeamFE:
                          ei_y=s["ei_nm2"].to_numpy(), gj=s["gj_nm2"].to_numpy(),
                          ga_x=s["ga_n"].to_numpy(), ga_y=s["ga_n"].to_numpy(),
                          mass=s["mass_kg_m"].to_numpy(), mass_offset=np.zeros((len(h), 3)),
-                         inertia_x=0.5 * pol, inertia_y=0.5 * pol)
+                         inertia_x=0.5 * pol, inertia_y=0.5 * pol, shear_rigid=shear_rigid)
     # nodes at every table height (steps stay element boundaries), plus a uniform fill
     z = np.unique(np.round(np.concatenate([np.linspace(0.0, h[-1], n_elements + 1), h]), 9))
     frame = np.repeat(np.eye(3)[None], len(z), axis=0)

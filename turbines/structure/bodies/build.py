@@ -74,7 +74,7 @@ def _cms_blade(s: BladeSpec) -> Body:
     KG, _ = fe.rotation_matrices(axis, point)
     KG_unit = basis.T @ KG @ basis
     return CmsBody(s.mbs, fe, s.lumps, basis, _families_reduced(basis, blade_families(fe)),
-                   opt.damping, opt.reference_speed_rad_s**2 * KG_unit, o, R, s.stations,
+                   opt.ratios, opt.reference_speed_rad_s**2 * KG_unit, o, R, s.stations,
                    s.gravity, w, c, foreshortening=opt.foreshortening,
                    mode_damping=opt.mode_damping)
 
@@ -125,6 +125,8 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     ``rotation_point_body`` (body frame; default: the ``angular_velocity`` axis through
     ``rotation_centre``).
     """
+    if getattr(blade, "damping", None):
+        options = options.replace(base_damping=blade.damping)
     o = np.asarray(root_position, float)
     R = np.asarray(root_rotation, float)
     stations = blade_stations(blade) if stations is None else stations
@@ -133,7 +135,8 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
         raise DefinitionError("ancf blades take no point masses; use cms, beam or rigid", None,
                               "point_masses", list(point_masses))
     fe = blade_fe(blade, options.fe_elements,
-                  shear_centre=options.shear_centre is not False and model in ("cms", "rigid"))
+                  shear_centre=options.shear_centre is not False and model in ("cms", "rigid"),
+                  shear_rigid=options.shear_rigid)
     if point_masses:
         fe = BeamFE(position=fe.position, frame=fe.frame, arc=fe.arc, sections=fe.sections,
                     point_masses=[(nearest(fe.arc, a), m, np.zeros(3), np.zeros((3, 3)))
@@ -156,10 +159,10 @@ def _calibrated_betas(blade, options: BodyOptions, fe: BeamFE) -> dict:
     # keyed on the FE's content (not on id(blade), which Python reuses)
     digest = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes()
                                    for a in (fe.K, fe.M, fe.arc))).hexdigest()
-    key = (digest, options.model, options.n_elements, tuple(sorted(options.damping.items())))
+    key = (digest, options.model, options.n_elements, tuple(sorted(options.ratios.items())))
     if key in _BETA_CACHE:
         return dict(_BETA_CACHE[key])
-    beta = _damping_betas(fe, options.damping, blade_families(fe))
+    beta = _damping_betas(fe, options.ratios, blade_families(fe))
     for _ in range(2):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
@@ -170,7 +173,7 @@ def _calibrated_betas(blade, options: BodyOptions, fe: BeamFE) -> dict:
         for fam in ("flap", "edge", "torsion"):
             first = next((m for m in measured if m.label == f"{fam} 1"), None)
             if first is not None and first.damping_ratio > 0:
-                beta[fam] *= options.damping[fam] / first.damping_ratio
+                beta[fam] *= options.ratios[fam] / first.damping_ratio
     _BETA_CACHE[key] = dict(beta)
     return beta
 
@@ -212,20 +215,23 @@ def add_tower(mbs, tower, options: BodyOptions = BodyOptions(), base_position=(0
     Stations are the FE nodes (or only the top, ``top_only``). Damping is stiffness-proportional,
     calibrated so that the first fore-aft mode of the tower
     carrying ``top_mass`` = (mass [kg], CG offset from the top [m], inertia at the CG [kg m^2])
-    (the RNA) has the ratio ``options.damping['fore-aft']`` (component modal damping would be
+    (the RNA) has the ratio ``options.ratios["fore-aft"]`` (component modal damping would be
     diluted by the heavy top mass).
     """
     if options.model not in ("beam", "cms"):
         raise DefinitionError("a tower is a 'beam' or 'cms' body", None, "model", options.model)
+    if getattr(tower, "damping", None):
+        options = options.replace(base_damping=tower.damping)
     o = np.asarray(base_position, float)
     Rb = np.asarray(base_rotation, float)       # (simulation frame <- tower frame: x, y, z up)
     g = np.asarray(gravity, float)
-    fe = tower_fe(tower, options.fe_elements)
+    fe = tower_fe(tower, options.fe_elements, shear_rigid=options.shear_rigid)
     top = fe.n_nodes - 1
-    f_top, phi_top = tower_fe(tower, options.fe_elements, top_mass).modes(n=6)
+    f_top, phi_top = tower_fe(tower, options.fe_elements, top_mass,
+                              options.shear_rigid).modes(n=6)
     fam = tower_families(fe)(phi_top)
     f_fa = next(f for f, k in zip(f_top, fam) if k == "fore-aft")
-    beta_t = 2 * options.damping["fore-aft"] / (2 * np.pi * f_fa)
+    beta_t = 2 * options.ratios["fore-aft"] / (2 * np.pi * f_fa)
     zero = np.zeros(3)
     keep = slice(top, top + 1) if top_only else slice(None)   # stations: FE nodes or the top
     st = Stations(arc=fe.arc[keep].copy(), point=fe.position[keep].copy(),
@@ -233,7 +239,7 @@ def add_tower(mbs, tower, options: BodyOptions = BodyOptions(), base_position=(0
     if options.model == "cms":
         basis, _ = craig_bampton(fe, options.n_modes or DEFAULT_MODES["tower"], interface=(top,))
         body = CmsBody(mbs, fe, tributary_lumps(fe.sections, fe.arc), basis,
-                       _families_reduced(basis, tower_families(fe)), options.damping,
+                       _families_reduced(basis, tower_families(fe)), options.ratios,
                        np.zeros((basis.shape[1],) * 2), o, Rb, st, g, zero, zero,
                        interface=(top,), beta=beta_t)
         top_marker = body.interface_markers[0]

@@ -36,7 +36,9 @@ class BodyOptions(Config):
     damping : mapping of str to float
         Modal damping ratios [-] by mode family (``flap``, ``edge``, ``torsion``, ``fore-aft``,
         ``side-side``, ``axial``, ``other``). ``beam`` and ``ancf`` bodies meet them at the
-        first mode of each family (stiffness-proportional per direction).
+        first mode of each family (stiffness-proportional per direction). They override the
+        definition's ``blade.damping`` / ``tower.damping`` (``base_damping``, set when the body
+        is built), which override :data:`DEFAULT_DAMPING`; :attr:`ratios` is the result.
     reference_speed_rad_s : float
         Rotor speed [rad/s] at which the ``cms`` geometric stiffness is evaluated.
     static_modes : bool
@@ -52,6 +54,9 @@ class BodyOptions(Config):
     mode_damping : tuple of float
         ``cms`` only: damping ratios [-] of the body's first modes in frequency order (its
         reduced modes, at the reference speed), overriding the family values for those modes.
+    shear_rigid : bool
+        ``cms`` and ``rigid``: Euler-Bernoulli sections, the shear flexibility 1 / kGA left out
+        of the project beam FE (exact, not a large kGA); ``beam`` and ``ancf`` refuse it.
     shear_centre : bool, optional
         Blades: torsion about the definition's shear centre (True) or about the elastic centre
         (False). Default: True for ``cms`` (and ``rigid``); ``beam`` and ``ancf`` cannot carry
@@ -63,9 +68,10 @@ class BodyOptions(Config):
     n_elements: int | None = option(None, ge=1, doc="beam/ancf elements (default 32 / 16)")
     n_modes: int | None = option(None, ge=1, doc="cms fixed-interface modes (default 8)")
     fe_elements: int = option(40, ge=2, doc="elements of the beam FE a cms body is reduced from")
-    damping: Mapping[str, float] = option(factory=lambda: dict(DEFAULT_DAMPING), ge=0.0, lt=1.0,
+    damping: Mapping[str, float] = option(factory=dict, ge=0.0, lt=1.0,
                                           choices=tuple(DEFAULT_DAMPING),
-                                          doc="modal damping ratio per mode family")
+                                          doc="modal damping ratio per mode family (overrides "
+                                              "the definition's and the defaults)")
     reference_speed_rad_s: float = option(0.0, ge=0.0, unit="rad/s",
                                           doc="cms: speed of the geometric stiffness")
     static_modes: bool = option(True, doc="cms: static correction shapes for uniform loads")
@@ -74,11 +80,25 @@ class BodyOptions(Config):
     mode_damping: tuple[float, ...] = option((), ge=0.0, lt=1.0,
                                              doc="cms: damping of the first modes")
     shear_centre: bool | None = option(None, doc="blades: torsion about the shear centre")
+    shear_rigid: bool = option(False, doc="cms, rigid: Euler-Bernoulli (no shear flexibility)")
+    base_damping: Mapping[str, float] = option(factory=dict, ge=0.0, lt=1.0,
+                                               choices=tuple(DEFAULT_DAMPING),
+                                               doc="the turbine definition's damping ratios "
+                                                   "(set by the body builder)")
 
     def _check(self):
+        if self.shear_rigid and self.model in ("beam", "ancf"):
+            raise DefinitionError(f"{self.model} bodies carry their own beam theory (Exudyn's "
+                                  "geometrically exact beam is shear-flexible); shear_rigid "
+                                  "applies to cms and rigid", None, "shear_rigid", True)
         if self.shear_centre and self.model in ("beam", "ancf"):
             raise DefinitionError(f"{self.model} bodies cannot carry a shear-centre offset; use "
                                   "cms", None, "shear_centre", self.shear_centre)
-        merged = dict(DEFAULT_DAMPING)
-        merged.update(self.damping)
-        object.__setattr__(self, "damping", MappingProxyType(merged))
+        for name in ("damping", "base_damping"):
+            object.__setattr__(self, name, MappingProxyType(dict(getattr(self, name))))
+
+    @property
+    def ratios(self) -> Mapping[str, float]:
+        """Damping ratio per mode family: the package defaults, the definition's
+        (``base_damping``), then the run's own (``damping``)."""
+        return MappingProxyType({**DEFAULT_DAMPING, **self.base_damping, **self.damping})
