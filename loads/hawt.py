@@ -108,7 +108,7 @@ class AeroCoupling(Coupling):
 
 def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
                 wind_speed: float = 11.0, shear: float = 0.0, wind_direction_deg: float = 0.0,
-                rotor_speed_rpm: float = 10.0, pitch_deg: float = 0.0,
+                rotor_speed_rpm: float | None = None, pitch_deg: float = 0.0,
                 blade: BodyOptions = BodyOptions(model="cms"),
                 tower: BodyOptions | None = BodyOptions(model="cms"), gravity: bool = True,
                 inflow: str = "oye", dynamic_stall: bool = False, unsteady: str = "none",
@@ -117,9 +117,11 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
                 output_dt: float | None = None, midstep_loads: bool = True,
                 station_channel_blades: tuple = (1,)) -> RunConfig:
     """The run configuration of a HAWT in steady (uniform or sheared, optionally yawed) wind
-    at an imposed rotor speed [rpm] and fixed pitch [deg] with live BEM: a keyword shortcut
-    to :class:`~loads.config.RunConfig` (``tower=None``: rigid tower; ``output_dt=None``:
-    0.05 s rounded to whole steps). Run it with :func:`loads.build.simulate`."""
+    at an imposed rotor speed [rpm] (default: the definition's rated speed) and fixed pitch
+    [deg] with live BEM: a keyword shortcut to :class:`~loads.config.RunConfig` (``turbine``
+    a shipped name or a definition folder, e.g. an imported one; ``tower=None``: rigid tower;
+    ``output_dt=None``: 0.05 s rounded to whole steps). Run it with
+    :func:`loads.build.simulate`."""
     return RunConfig(
         name="steady-wind", turbine=TurbineRef(turbine, variant),
         structure=StructureConfig(blade=blade, tower=tower or BodyOptions(model="rigid"),
