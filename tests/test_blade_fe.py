@@ -129,6 +129,26 @@ def test_tower_fe_steps_and_mass(iwt):
     assert np.all(np.min(np.abs(fe.arc[None, :] - h[:, None]), axis=1) < 1e-6)
 
 
+def test_tower_side_side_stiffness_of_its_own(iwt):
+    """ei_ss_nm2 = EI / 2: the first side-side mode of the bare Euler-Bernoulli tower falls by
+    sqrt(2) (rotary inertia aside), the fore-aft one stays (the tower frame's x is downwind:
+    bending about x is side-side). With shear flexibility the ratio is 0.3 % off sqrt(2)."""
+    from turbines.definition.turbine import Tower
+    sec = iwt.tower.sections.copy()
+    sec["ei_ss_nm2"] = 0.5 * sec["ei_nm2"]
+    soft = Tower(sec, iwt.tower.materials)
+    f0, phi0 = tower_fe(iwt.tower, 40, shear_rigid=True).modes(n=4)
+    f1, phi1 = tower_fe(soft, 40, shear_rigid=True).modes(n=4)
+
+    def by_direction(f, phi):
+        ux, uy = np.abs(phi[0::6]).sum(0), np.abs(phi[1::6]).sum(0)
+        return f[ux > uy][0], f[uy > ux][0]          # (first fore-aft, first side-side)
+    fa0, ss0 = by_direction(f0, phi0)
+    fa1, ss1 = by_direction(f1, phi1)
+    assert fa1 == pytest.approx(fa0, rel=1e-6)
+    assert ss1 == pytest.approx(ss0 / np.sqrt(2), rel=5e-4)
+
+
 def test_shear_centre_offset_twists_analytically():
     """Uniform cantilever, shear centre e ahead (+x) of the elastic centre, tip force F along
     y through the elastic centre: torque about the shear centre -e F, tip twist -e F L / GJ;

@@ -259,3 +259,16 @@ def test_euler_bernoulli_option_against_the_reference_beam_without_shear(nrel):
         assert eb[name] > timo[name]
     with pytest.raises(DefinitionError, match="shear_rigid"):
         BodyOptions(model="beam", shear_rigid=True)
+
+
+def test_the_drivetrain_torsion_deck_is_the_same_turbine(nrel, tmp_path):
+    """Main_Onshore_DriveTrainTorsion.fst switches ElastoDyn's other degrees of freedom off;
+    here those are simulation choices (--blade-model rigid, --tower-model none), so the
+    imported definition is the same."""
+    defn, _ = nrel
+    out = tmp_path / "dt"
+    assert main(["import", "openfast", str(DECK / "Main_Onshore_DriveTrainTorsion.fst"),
+                 "--out", str(out), "--name", "nrel-5mw", "--discon", str(DISCON),
+                 "--rated-wind", str(defn.operation.rated_wind_m_s), "--quiet"]) == 0
+    dt = load_turbine(out)
+    assert dt.drivetrain == defn.drivetrain and dt.blade == defn.blade and dt.tower == defn.tower

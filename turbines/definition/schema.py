@@ -125,7 +125,10 @@ TOWER = TableSpec(
         Column("wall_thickness_m", "m", "wall thickness", check="positive"),
         Column("mass_kg_m", "kg/m", "mass per unit length", check="positive"),
         Column("ea_n", "N", "axial stiffness", check="positive"),
-        Column("ei_nm2", "N m^2", "bending stiffness (axisymmetric)", check="positive"),
+        Column("ei_nm2", "N m^2", "bending stiffness, fore-aft (and side-side unless "
+               "ei_ss_nm2 is given)", check="positive"),
+        Column("ei_ss_nm2", "N m^2", "side-side bending stiffness where it differs from the "
+               "fore-aft one (ElastoDyn's TwSSStif)", required=False, check="positive"),
         Column("gj_nm2", "N m^2", "torsional stiffness", check="positive"),
         Column("ga_n", "N", "shear stiffness k*G*A", check="positive"),
         Column("polar_inertia_kg_m", "kg m", "mass polar moment of inertia per unit length",

@@ -160,9 +160,7 @@ def _tower(ed: FastFile, edt: FastFile, ad: FastFile, notes):
     m = t[:, 1] * edt.number("AdjTwMa", 1.0)
     ei_fa = t[:, 2] * edt.number("AdjFASt", 1.0)
     ei_ss = t[:, 3] * edt.number("AdjSSSt", 1.0)
-    if np.max(np.abs(ei_ss / ei_fa - 1)) > 1e-6:
-        notes.append("tower: side-side stiffness differs from fore-aft; the axisymmetric model "
-                     "takes the fore-aft value")
+    differ = np.max(np.abs(ei_ss / ei_fa - 1)) > 1e-9
     if ad.has("NumTwrNds"):
         tw = ad.table("NumTwrNds", 3)
         base = ed.number("TowerBsHt", 0.0)
@@ -181,9 +179,10 @@ def _tower(ed: FastFile, edt: FastFile, ad: FastFile, notes):
         "height_m": h, "diameter_m": diameter, "wall_thickness_m": (diameter - d_in) / 2,
         "mass_kg_m": m, "ea_n": E * area, "ei_nm2": ei_fa, "gj_nm2": 2 * G * ei_fa / E,
         "ga_n": 0.5 * G * area, "polar_inertia_kg_m": m * (diameter**2 + d_in**2) / 8,
-        "material": "steel"})
+        "material": "steel", **({"ei_ss_nm2": ei_ss} if differ else {})})
     notes.append("tower: a steel tube (E 210 GPa, G 80.8 GPa) of the AeroDyn diameter whose wall "
-                 "gives ElastoDyn's bending stiffness; mass per length from ElastoDyn (effective "
+                 "gives ElastoDyn's fore-aft bending stiffness (side-side its own where it "
+                 "differs); mass per length from ElastoDyn (effective "
                  f"density {np.mean(m / area):.0f} kg/m^3 incl. flanges and paint); GJ = 2 G I, "
                  "kGA = 0.5 G A (thin tube)")
     damping = {"fore-aft": edt.number("TwrFADmp(1)") / 100,

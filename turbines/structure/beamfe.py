@@ -293,7 +293,9 @@ def tower_fe(tower, n_elements: int = 20, top_mass=None, shear_rigid: bool = Fal
         pol = np.where(pol > 0, pol, 2 * rotary_inertia(
             s["mass_kg_m"].to_numpy(), np.zeros_like(pol), s["ei_nm2"].to_numpy(),
             s["ea_n"].to_numpy(), "tower polar_inertia_kg_m"))
-    table = SectionTable(arc=arc, ea=s["ea_n"].to_numpy(), ei_x=s["ei_nm2"].to_numpy(),
+    # x downwind: bending about x is side-side, about y fore-aft
+    ei_ss = s["ei_ss_nm2"] if "ei_ss_nm2" in s.columns else s["ei_nm2"]
+    table = SectionTable(arc=arc, ea=s["ea_n"].to_numpy(), ei_x=ei_ss.to_numpy(),
                          ei_y=s["ei_nm2"].to_numpy(), gj=s["gj_nm2"].to_numpy(),
                          ga_x=s["ga_n"].to_numpy(), ga_y=s["ga_n"].to_numpy(),
                          mass=s["mass_kg_m"].to_numpy(), mass_offset=np.zeros((len(h), 3)),
