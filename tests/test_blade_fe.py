@@ -258,3 +258,54 @@ def test_foreshortening_velocity_is_the_time_derivative():
     eps = 1e-6
     fd = (fs(q + eps * qd, qd)[0] - fs(q - eps * qd, qd)[0]) / (2 * eps)
     np.testing.assert_allclose(fs(q, qd)[1], fd, rtol=1e-6, atol=1e-12)
+
+
+def test_the_6x6_matrices_moved_to_the_elastic_centre_are_becas_own(iwt):
+    """blade.matrices hold BECAS's stiffness at half chord in c2 axes; moved to the elastic
+    centre and turned to the principal axes they must give what BECAS reports there (the
+    structure table's EA, EI_flap, EI_edge) with no axial-bending or bending-bending coupling."""
+    from turbines.structure.beamfe import blade_stiffness_matrices
+    st = iwt.blade.structure
+    K = blade_stiffness_matrices(iwt.blade, st["r_m"].to_numpy())
+    np.testing.assert_allclose(K[:, 2, 2], st["ea_n"], rtol=1e-9)
+    np.testing.assert_allclose(K[:, 3, 3], st["ei_flap_nm2"], rtol=1e-9)
+    np.testing.assert_allclose(K[:, 4, 4], st["ei_edge_nm2"], rtol=1e-9)
+    scale = np.sqrt(K[:, 2, 2] * K[:, 3, 3])
+    assert np.abs(K[:, 2, 3] / scale).max() < 1e-9 and np.abs(K[:, 2, 4] / scale).max() < 1e-9
+    assert np.abs(K[:, 3, 4] / K[:, 3, 3]).max() < 1e-9
+
+
+def test_coupled_section_tip_moment_analytic():
+    """A uniform cantilever whose 6x6 stiffness couples flap bending with torsion and
+    extension: under a tip moment M_x the curvature and twist rate are C e_4 M_x everywhere
+    (C the compliance), so the tip rotation is L C[3:6, 3] M_x and the tip stretch L C[2, 3] M_x."""
+    L, Mx = 2.0, 1.0e3
+    K = np.diag([1e7, 2e7, 5e7, 4e4, 9e4, 2e4]).astype(float)
+    K[3, 5] = K[5, 3] = 1.2e4            # bend-twist
+    K[2, 3] = K[3, 2] = 3.0e5            # extension-bend
+    table = dataclasses.replace(uniform_table(L), stiffness=np.array([K, K]))
+    fe = straight(8, L, table)
+    free = fe.free_dofs((0,))
+    f = np.zeros(fe.n_dof)
+    f[-6 + 3] = Mx
+    u = np.zeros(fe.n_dof)
+    u[free] = np.linalg.solve(fe.K[np.ix_(free, free)], f[free])
+    C = np.linalg.inv(K)
+    np.testing.assert_allclose(u[-3:], L * C[3:6, 3] * Mx, rtol=1e-9)
+    assert u[-4] == pytest.approx(L * C[2, 3] * Mx, rel=1e-9)
+
+
+def test_section_matrices_barely_move_the_iwt_modes(iwt):
+    """The IWT-7.5-164 blade's couplings are weak: the first modes within 0.1 %; beam and
+    ancf bodies refuse the option."""
+    from turbines.errors import DefinitionError
+    from turbines.structure.bodies import BodyOptions
+    from turbines.structure.modal import blade_modes
+    base = {m.label: m.frequency_hz for m in blade_modes(iwt.blade, BodyOptions(model="cms"),
+                                                         n_modes=6)}
+    full = {m.label: m.frequency_hz for m in blade_modes(
+        iwt.blade, BodyOptions(model="cms", section_matrices=True), n_modes=6)}
+    for name in ("flap 1", "edge 1", "flap 2", "edge 2"):
+        assert full[name] == pytest.approx(base[name], rel=1e-3), name
+    with pytest.raises(DefinitionError, match="section_matrices"):
+        BodyOptions(model="beam", section_matrices=True)

@@ -28,6 +28,7 @@ import scipy.linalg
 
 from ..definition.blade_geometry import rotary_inertia, structural_stations
 from ..definition.frames import skew as _skew
+from ..errors import DefinitionError
 
 _GX, _GW = np.polynomial.legendre.leggauss(6)
 _GX, _GW = 0.5 * (_GX + 1.0), 0.5 * _GW
@@ -60,6 +61,10 @@ class SectionTable:
     shear_offset: np.ndarray | None = None
     #: Euler-Bernoulli: no shear flexibility (``ga_x``, ``ga_y`` ignored)
     shear_rigid: bool = False
+    #: (k, 6, 6) full section stiffness at the elastic centre in section axes (shear x, shear
+    #: y, axial, bending x, bending y, torsion), couplings included; replaces the scalar
+    #: stiffness columns in the element flexibility (the shear centre is then inside it)
+    stiffness: np.ndarray | None = None
 
     def at(self, s: float) -> dict:
         """Properties at arc ``s`` [m] (linear between stations)."""
@@ -77,6 +82,8 @@ class SectionTable:
         n = len(_SCALARS)
         out["d"] = row[n:n + 3]
         out["sc"] = row[n + 3:n + 6]
+        if self.stiffness is not None:
+            out["K"] = (1 - w) * self.stiffness[j] + w * self.stiffness[j + 1]
         return out
 
 
@@ -129,8 +136,7 @@ class BeamFE:
             dx, dy = -p["sc"][0], -p["sc"][1]
             H[5, 0] += -dy
             H[5, 1] += dx
-            shear = (0.0, 0.0) if self.sections.shear_rigid else (1 / p["ga_x"], 1 / p["ga_y"])
-            C = np.diag([*shear, 1 / p["ea"], 1 / p["ei_x"], 1 / p["ei_y"], 1 / p["gj"]])
+            C = _compliance(p, self.sections.shear_rigid)
             flex += w * L * H.T @ C @ H
             N, G = _shape(xi, L)
             m += w * L * N.T @ _section_mass(p["mass"], p["d"], p["inertia_x"], p["inertia_y"]) @ N
@@ -246,28 +252,83 @@ def _shape(xi: float, L: float):
     return N, G
 
 
+def _compliance(p: dict, shear_rigid: bool) -> np.ndarray:
+    """Section compliance (6x6) from the full stiffness ``p['K']`` where given, else from the
+    scalar columns; ``shear_rigid`` leaves the shear flexibility out (shear strains zero)."""
+    if "K" in p:
+        C = np.zeros((6, 6))
+        if shear_rigid:
+            C[2:, 2:] = np.linalg.inv(p["K"][2:, 2:])
+        else:
+            C = np.linalg.inv(p["K"])
+        return C
+    shear = (0.0, 0.0) if shear_rigid else (1 / p["ga_x"], 1 / p["ga_y"])
+    return np.diag([*shear, 1 / p["ea"], 1 / p["ei_x"], 1 / p["ei_y"], 1 / p["gj"]])
+
+
+def section_stiffness_at(K, offset, theta) -> np.ndarray:
+    """A section's 6x6 stiffness (shear x, shear y, axial, bending x, bending y, torsion)
+    given about a reference point, moved to the point ``offset`` (x, y) [m] from it and
+    resolved in axes turned by ``theta`` [rad] about z (as :func:`principal_in_section`).
+    Strains at the new point P = O + p: the translational ones at O are those at P minus
+    kappa x p, so K_P = A^T K_O A; then K' = R K_P R^T with R the axis rotation."""
+    px, py = offset
+    A = np.eye(6)
+    A[0, 5], A[1, 5], A[2, 3], A[2, 4] = py, -px, -py, px
+    c, s = np.cos(theta), np.sin(theta)
+    R = np.zeros((6, 6))
+    R[2, 2] = R[5, 5] = 1.0
+    R[:2, :2] = R[3:5, 3:5] = [[c, s], [-s, c]]
+    return R @ (A.T @ np.asarray(K, float) @ A) @ R.T
+
+
+def blade_stiffness_matrices(blade, arc) -> np.ndarray:
+    """(n, 6, 6) stiffness at the elastic centre in principal axes at arcs ``arc`` [m], from the
+    definition's half-chord c2 matrices (``blade.matrices``) and the structure table's elastic
+    centre and principal-axis angle (both linear between their stations)."""
+    m, st = blade.matrices, blade.structure
+    r = m["r_m"].to_numpy()
+    K = np.zeros((len(arc), 6, 6))
+    for i in range(6):
+        for j in range(i, 6):
+            K[:, i, j] = K[:, j, i] = np.interp(arc, r, m[f"k{i + 1}{j + 1}"].to_numpy())
+    rs = st["r_m"].to_numpy()
+    xe, ye, th = (np.interp(arc, rs, st[c].to_numpy()) for c in ("x_e_m", "y_e_m",
+                                                                 "principal_axis_deg"))
+    return np.array([section_stiffness_at(k, (x, y), np.radians(t))
+                     for k, x, y, t in zip(K, xe, ye, th)])
+
+
 # ---------------------------------------------------------------------- builders
-def blade_sections(blade, shear_centre: bool = True,
-                   shear_rigid: bool = False) -> tuple[SectionTable, object]:
+def blade_sections(blade, shear_centre: bool = True, shear_rigid: bool = False,
+                   section_matrices: bool = False) -> tuple[SectionTable, object]:
     """Section table of a blade at its own structural stations, and the stations' geometry;
     without ``shear_centre`` the shear centre is put at the elastic centre (torsion about the
-    elastic axis, as in Exudyn's geometrically exact beam); ``shear_rigid``: Euler-Bernoulli."""
+    elastic axis, as in Exudyn's geometrically exact beam); ``shear_rigid``: Euler-Bernoulli;
+    ``section_matrices``: the full 6x6 stiffness of ``blade.matrices`` (its couplings and
+    shear centre included) instead of the structure table's stiffness columns."""
     st = structural_stations(blade)
+    stiffness = None
+    if section_matrices:
+        if blade.matrices is None:
+            raise DefinitionError("the definition has no blade 6x6 matrices", None,
+                                  "blade.matrices", None)
+        stiffness = blade_stiffness_matrices(blade, st.arc)
     table = SectionTable(arc=st.arc, ea=st.ea, ei_x=st.ei_flap, ei_y=st.ei_edge, gj=st.gj,
                          ga_x=st.ga_edge, ga_y=st.ga_flap, mass=st.mass,
                          mass_offset=st.mass_offset, inertia_x=st.inertia_x,
                          inertia_y=st.inertia_y,
-                         shear_offset=st.shear_offset if shear_centre else None,
-                         shear_rigid=shear_rigid)
+                         shear_offset=st.shear_offset if shear_centre and not section_matrices
+                         else None, shear_rigid=shear_rigid, stiffness=stiffness)
     return table, st
 
 
 def blade_fe(blade, n_elements: int = 30, spacing: str = "uniform",
-             shear_centre: bool = True, shear_rigid: bool = False) -> BeamFE:
+             shear_centre: bool = True, shear_rigid: bool = False,
+             section_matrices: bool = False) -> BeamFE:
     """Beam FE of a blade in the blade-root frame (pitch 0); node arcs uniform or ``"tip"``
-    (refined towards the tip); ``shear_centre`` and ``shear_rigid`` as in
-    :func:`blade_sections`."""
-    table, _ = blade_sections(blade, shear_centre, shear_rigid)
+    (refined towards the tip); the options as in :func:`blade_sections`."""
+    table, _ = blade_sections(blade, shear_centre, shear_rigid, section_matrices)
     u = np.linspace(0.0, 1.0, n_elements + 1)
     arc = blade.arc_length_m * (np.sin(0.5 * np.pi * u) if spacing == "tip" else u)
     nodes = structural_stations(blade, arc)

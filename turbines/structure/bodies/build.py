@@ -136,7 +136,7 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
                               "point_masses", list(point_masses))
     fe = blade_fe(blade, options.fe_elements,
                   shear_centre=options.shear_centre is not False and model in ("cms", "rigid"),
-                  shear_rigid=options.shear_rigid)
+                  shear_rigid=options.shear_rigid, section_matrices=options.section_matrices)
     if point_masses:
         fe = BeamFE(position=fe.position, frame=fe.frame, arc=fe.arc, sections=fe.sections,
                     point_masses=[(nearest(fe.arc, a), m, np.zeros(3), np.zeros((3, 3)))

@@ -57,6 +57,11 @@ class BodyOptions(Config):
     shear_rigid : bool
         ``cms`` and ``rigid``: Euler-Bernoulli sections, the shear flexibility 1 / kGA left out
         of the project beam FE (exact, not a large kGA); ``beam`` and ``ancf`` refuse it.
+    section_matrices : bool
+        ``cms`` and ``rigid`` blades: the element flexibility from the definition's 6x6
+        stiffness matrices (``blade.matrices``, moved to the elastic centre and the principal
+        axes), bend-twist, extension-twist and shear couplings and the shear centre included;
+        the mass stays the structure table's (mass centre offset, rotary inertia).
     shear_centre : bool, optional
         Blades: torsion about the definition's shear centre (True) or about the elastic centre
         (False). Default: True for ``cms`` (and ``rigid``); ``beam`` and ``ancf`` cannot carry
@@ -81,12 +86,18 @@ class BodyOptions(Config):
                                              doc="cms: damping of the first modes")
     shear_centre: bool | None = option(None, doc="blades: torsion about the shear centre")
     shear_rigid: bool = option(False, doc="cms, rigid: Euler-Bernoulli (no shear flexibility)")
+    section_matrices: bool = option(False, doc="cms, rigid blades: the definition's full 6x6 "
+                                                "stiffness matrices (couplings included)")
     base_damping: Mapping[str, float] = option(factory=dict, ge=0.0, lt=1.0,
                                                choices=tuple(DEFAULT_DAMPING),
                                                doc="the turbine definition's damping ratios "
                                                    "(set by the body builder)")
 
     def _check(self):
+        if self.section_matrices and self.model in ("beam", "ancf"):
+            raise DefinitionError(f"{self.model} bodies take diagonal sections (Exudyn rejects "
+                                  "coupled section stiffness); section_matrices applies to cms "
+                                  "and rigid", None, "section_matrices", True)
         if self.shear_rigid and self.model in ("beam", "ancf"):
             raise DefinitionError(f"{self.model} bodies carry their own beam theory (Exudyn's "
                                   "geometrically exact beam is shear-flexible); shear_rigid "
