@@ -69,12 +69,19 @@ def _info(args) -> int:
                                           "bodies": masses.reset_index().to_dict("records")}
         print(json.dumps(summary, indent=2))
         return 0
-    units = {"_m": "m", "_kg": "kg", "_kgm": "kg m", "_w": "W"}
-    for key, value in summary.items():
+    units = {"_m": "m", "_kg": "kg", "_kgm": "kg m", "_w": "W", "_kgm2": "kg m^2",
+             "_nm_rad": "N m/rad", "_nms_rad": "N m s/rad"}
+    flat = {}
+    for key, value in summary.items():       # nested sections (drivetrain) as dotted keys
+        if isinstance(value, dict):
+            flat.update({f"{key}.{k}": v for k, v in value.items()})
+        else:
+            flat[key] = value
+    for key, value in flat.items():
         unit = next((u for s, u in units.items() if key.endswith(s)), "")
         if isinstance(value, float):
             value = f"{value:,.6g}"
-        print(f"{key:32s} {value} {unit}".rstrip())
+        print(f"{key:36s} {value} {unit}".rstrip())
     if masses is not None:
         print(f"\nmass properties [kg, m, kg m^2] ({masses.attrs['frames']}):")
         with pd.option_context("display.width", 160, "display.float_format", "{:.4g}".format):
