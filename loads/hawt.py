@@ -7,6 +7,7 @@ import pandas as pd
 
 from aero.bem import BEMOptions
 from aero.coupling import UnsteadyBEM
+from aero.tower import tower_drag
 from turbines.channels import Channel, ChannelSet
 from turbines.structure.bodies import BodyOptions
 from turbines.structure.hawt import TurbineModel
@@ -42,6 +43,8 @@ class AeroCoupling(Coupling):
         Channel("aeroPower", "W", "aerodynamic torque times rotor speed"),
         Channel("hubWindSpeed", "m/s", "free wind speed at hub height"),
         Channel("stalledFraction", "-", "share of elements beyond their static stall angle"),
+        Channel("towerDrag_*", "N", "aerodynamic drag on the tower along axis a (towers with "
+                "a drag_coefficient column)"),
         Channel("alpha_*", "rad", "angle of attack, blade_arc"),
         Channel("axialInduction_*", "-", "axial induction factor, blade_arc"),
         Channel("normalForce_*", "N/m", "force per length normal to the rotor plane, blade_arc"),
@@ -73,6 +76,13 @@ class AeroCoupling(Coupling):
                                axis, self.wind.hub_speed(t_eval), omega)
         model.apply_blade_loads(f, m, lead)
         self.forces, self.moments, self.positions = f, m, pos
+        if model.tower_drag_strips is not None:
+            ts = model.tower_state_arrays(lead)
+            d, cd, length = model.tower_drag_strips
+            ft = tower_drag(self.wind.velocity(ts.position, t_eval), ts.velocity, d, cd,
+                            length, self.aero.rotor.air_density)
+            model.apply_tower_loads(ft, lead)
+            self.tower_force = ft.sum(0)
         self.hub, self.axis, self.time = hub, axis, t_eval
 
     def save_state(self):
@@ -95,6 +105,8 @@ class AeroCoupling(Coupling):
                "aeroPower": torque * model.rotor_speed(),
                "hubWindSpeed": self.wind.hub_speed(self.time),
                "stalledFraction": self.aero.stalled_fraction}
+        if getattr(self, "tower_force", None) is not None:
+            out.update({f"towerDrag_{a}": float(v) for a, v in zip("xyz", self.tower_force)})
         fl = self.aero.flow
         for b in self.station_blades:
             for j, arc in enumerate(model.load_stations.arc):

@@ -134,5 +134,8 @@ TOWER = TableSpec(
         Column("polar_inertia_kg_m", "kg m", "mass polar moment of inertia per unit length",
                check="nonneg"),
         Column("material", "-", "material name (see tower.materials in turbine.yaml)", kind="str"),
+        Column("drag_coefficient", "-", "cross-flow drag coefficient of the section (AeroDyn's "
+               "TwrCd); with it, live-BEM HAWT runs load a flexible tower with its drag",
+               required=False, check="nonneg"),
     ),
 )

@@ -165,6 +165,7 @@ def _tower(ed: FastFile, edt: FastFile, ad: FastFile, notes):
         tw = ad.table("NumTwrNds", 3)
         base = ed.number("TowerBsHt", 0.0)
         diameter = np.interp(h + base, tw[:, 0], tw[:, 1])
+        drag = np.interp(h + base, tw[:, 0], tw[:, 2])
     else:
         raise DefinitionError("no tower nodes (NumTwrNds) in the AeroDyn file for the tower "
                               "diameter", str(ad.path), "NumTwrNds")
@@ -179,12 +180,13 @@ def _tower(ed: FastFile, edt: FastFile, ad: FastFile, notes):
         "height_m": h, "diameter_m": diameter, "wall_thickness_m": (diameter - d_in) / 2,
         "mass_kg_m": m, "ea_n": E * area, "ei_nm2": ei_fa, "gj_nm2": 2 * G * ei_fa / E,
         "ga_n": 0.5 * G * area, "polar_inertia_kg_m": m * (diameter**2 + d_in**2) / 8,
-        "material": "steel", **({"ei_ss_nm2": ei_ss} if differ else {})})
+        "material": "steel", **({"ei_ss_nm2": ei_ss} if differ else {}),
+        "drag_coefficient": drag})
     notes.append("tower: a steel tube (E 210 GPa, G 80.8 GPa) of the AeroDyn diameter whose wall "
                  "gives ElastoDyn's fore-aft bending stiffness (side-side its own where it "
                  "differs); mass per length from ElastoDyn (effective "
                  f"density {np.mean(m / area):.0f} kg/m^3 incl. flanges and paint); GJ = 2 G I, "
-                 "kGA = 0.5 G A (thin tube)")
+                 "kGA = 0.5 G A (thin tube); drag coefficient AeroDyn's TwrCd")
     damping = {"fore-aft": edt.number("TwrFADmp(1)") / 100,
                "side-side": edt.number("TwrSSDmp(1)") / 100}
     return Tower(validate_frame(sections, schema.TOWER, str(edt.path)), {"steel": STEEL},

@@ -179,11 +179,22 @@ def _tower(doc: _Doc, notes):
         "height_m": z - z[0], "diameter_m": d, "wall_thickness_m": wall, "mass_kg_m": mass,
         "ea_n": mat.youngs_modulus_pa * area, "ei_nm2": ei, "gj_nm2": gj,
         "ga_n": 0.5 * mat.shear_modulus_pa * area,
-        "polar_inertia_kg_m": mass * (d**2 + di**2) / 8, "material": "steel"})
+        "polar_inertia_kg_m": mass * (d**2 + di**2) / 8, "material": "steel",
+        **_tower_drag(doc, t, g)})
     notes.append(f"tower: from its base at z = {z[0]:g} m (a monopile below is not imported: "
                  "clamped base); EI = K44, GJ = K66, mass with the outfitting from the elastic "
                  "properties; EA and kGA = 0.5 G A of the wall layers' steel tube")
     return Tower(validate_frame(sections, schema.TOWER, doc.source), {"steel": mat})
+
+
+def _tower_drag(doc: _Doc, t: str, grid) -> dict:
+    """The tower's drag coefficient column where the file gives ``outer_shape.cd``."""
+    cd = doc.get(f"{t}.outer_shape.cd", required=False)
+    if cd is None:
+        return {}
+    if isinstance(cd, (int, float)):
+        return {"drag_coefficient": np.full(len(grid), float(cd))}
+    return {"drag_coefficient": np.interp(grid, *doc.series(f"{t}.outer_shape.cd"))}
 
 
 def _inertia_tensor(values):

@@ -152,10 +152,16 @@ class TurbineModel(SimulationModel):
                           r_ts @ stator.inertia_kgm2 @ r_ts.T))
         self.nacelle_node, self.nacelle_body = self._rigid(top, parts, self.R.T)
         nac_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.nacelle_body))
+        sec = defn.tower.sections
+        self.tower_drag_strips = None
         if options.tower is not None:
+            # a tower with drag carries stations at every FE node (loads), else only the top
+            drag = "drag_coefficient" in sec.columns and float(sec["drag_coefficient"].max()) > 0
             self.tower = add_tower(mbs, defn.tower, options.tower, gravity=self.gravity,
                                    base_rotation=self.R.T, top_mass=rna_rigid_body(defn),
-                                   top_only=True)
+                                   top_only=not drag)
+            if drag:
+                self.tower_drag_strips = self._tower_strips(sec)
             self.base_joint = self.tower.clamp_joint
             self.yaw_joint = self.tower.attach_top(mbs, nac_marker)
         else:
@@ -454,6 +460,11 @@ class TurbineModel(SimulationModel):
             base = self.tower.body.root_position_ref
             Fb = Fy + f_in.sum(0)
             Mb = My + cross_rows(top_now - base, Fy) + cross_rows(pos - base, f_in).sum(0)
+            if getattr(self, "_tower_loads", None) is not None:     # tower drag
+                tpos = self.tower.body.states(mbs, kin=tkin).position
+                f_ext = self._tower_loads @ self.R
+                Fb = Fb + f_ext.sum(0)
+                Mb = Mb + cross_rows(tpos - base, f_ext).sum(0)
             for a, v in zip("xyz", R @ Mb):
                 ch[f"towerBottom_bendingMoment_M{a}"] = v
             for a, v in zip("xyz", R @ Fb):
@@ -530,6 +541,27 @@ class TurbineModel(SimulationModel):
     # ------------------------------------------------------------------ simulation
     def _before_run(self):
         self._top_reference_setup()
+
+    def _tower_strips(self, sec):
+        """(diameter [m], drag coefficient [-], strip length [m]) at the tower stations."""
+        arc = np.asarray(self.tower.body.stations, float)     # station arcs [m]
+        h = sec["height_m"].to_numpy() - sec["height_m"].iloc[0]
+        edges = np.concatenate([[arc[0]], 0.5 * (arc[1:] + arc[:-1]), [arc[-1]]])
+        return (np.interp(arc, h, sec["diameter_m"].to_numpy()),
+                np.interp(arc, h, sec["drag_coefficient"].to_numpy()), np.diff(edges))
+
+    def tower_state_arrays(self, lead: float = 0.0) -> States:
+        """Positions, frames and velocities of the tower stations (global frame)."""
+        st = self.tower.body.states(self.mbs, lead=lead)
+        RT = self.R.T
+        return States(position=st.position @ RT, rotation=self.R @ st.rotation,
+                      velocity=st.velocity @ RT, angular_velocity=st.angular_velocity @ RT)
+
+    def apply_tower_loads(self, forces, lead: float = 0.0) -> None:
+        """Set forces (n,3) [N] at the tower stations, global frame."""
+        f = np.asarray(forces, float)
+        self._tower_loads = f
+        self.tower.body.apply_loads(self.mbs, f @ self.R, np.zeros_like(f), lead=lead)
 
     def _flexible_shaft(self, dt, omega0: float):
         """The generator as a 1D rotational inertia J_g N^2 (low-speed side) on the rotor's
