@@ -217,9 +217,17 @@ def _cp_lambda(defn, args, opts) -> int:
     with Bar("Cp-lambda", "point", quiet=args.quiet) as bar:
         points = cp_lambda(defn, tsrs, np.radians(pitches), float(wind[0]), options=opts,
                            progress=bar)
+    # no rotor extracts more than Betz's 16/27 (Spera's correction can claim it)
+    notes = [f"Cp {p['cp']:.3f} at TSR {p['tsr']:g}, pitch {p['pitch_deg']:g} deg exceeds the "
+             f"Betz limit 16/27 = 0.593 ({opts.high_induction})"
+             for p in points if p["cp"] > 16 / 27]
+    notes += [f"the BEM did not converge at every element at TSR {p['tsr']:g}, pitch "
+              f"{p['pitch_deg']:g} deg" for p in points if not p["converged"]]
+    for w in notes:
+        print(f"warning: {w}", file=sys.stderr)
     if args.json:
         print(json.dumps({"wind_speed_m_s": float(wind[0]), "high_induction": opts.high_induction,
-                          "points": points}, indent=2))
+                          "points": points, "warnings": notes}, indent=2))
         return 0
     print(f"{defn.name}: Cp, Ct, Cq at {wind[0]:g} m/s ({opts.high_induction})")
     print(f"{'TSR':>6s} {'pitch':>6s} {'Cp':>7s} {'Ct':>7s} {'Cq':>7s}")

@@ -92,3 +92,17 @@ def test_cli_cp_lambda_is_the_peer_setup_on_the_full_model():
     assert (p["cp"], p["ct"]) == pytest.approx((r.cp, r.ct), rel=1e-12)
     # the full model at the peer's optimum: the gap that docs/aero-hawt.md takes apart
     assert 0.40 < p["cp"] < 0.43
+
+
+def test_cli_cp_lambda_warns_beyond_betz(monkeypatch, capsys):
+    """A Cp beyond 16/27 (a correction outside its validity) is a warning, not a silent
+    number."""
+    import json
+
+    import loads.cli as cli
+    monkeypatch.setattr(cli, "cp_lambda", lambda *a, **k: [
+        {"tsr": 9.0, "pitch_deg": 0.0, "cp": 0.61, "ct": 1.0, "cq": 0.068, "converged": True}])
+    assert cli.main(["steady", "iwt-7.5-164", "--tsr", "9", "--pitch", "0", "--json",
+                     "--quiet"]) == 0
+    out, err = capsys.readouterr()
+    assert "Betz" in json.loads(out)["warnings"][0] and err.startswith("warning: Cp 0.610")
