@@ -39,6 +39,7 @@ from .bodies import (
     blade_stations,
 )
 from .drive import Drive, DriveElement
+from .hawt_parts import add_flexible_shaft, tower_strips
 from .mass import MassProperties, inertia6, rna_rigid_body
 from .simulation import SimulationModel
 
@@ -161,7 +162,8 @@ class TurbineModel(SimulationModel):
                                    base_rotation=self.R.T, top_mass=rna_rigid_body(defn),
                                    top_only=not drag)
             if drag:
-                self.tower_drag_strips = self._tower_strips(sec)
+                self.tower_drag_strips = tower_strips(
+                    sec, np.asarray(self.tower.body.stations, float))
             self.base_joint = self.tower.clamp_joint
             self.yaw_joint = self.tower.attach_top(mbs, nac_marker)
         else:
@@ -198,8 +200,9 @@ class TurbineModel(SimulationModel):
         self.gearbox_ratio = 1.0 if dt is None else dt.gearbox_ratio
         drive_node, drive_coordinate, drive_marker = self.rotor_node, 3, rotor_marker
         if dt is not None and dt.flexible:
-            drive_node, drive_marker = self._flexible_shaft(dt, omega0)
-            drive_coordinate = 0
+            drive_node, drive_marker, self.shaft_spring = add_flexible_shaft(
+                mbs, self.rotor_node, dt, omega0)
+            self.generator_node, drive_coordinate = drive_node, 0
         self.drive = DriveElement(mbs, rotor, self._rated_rpm, drive_node, drive_coordinate,
                                   drive_marker, nac_marker,
                                   lambda: self._out(nacelle_node, "RotationMatrix")
@@ -242,6 +245,7 @@ class TurbineModel(SimulationModel):
         self.threads = options.threads
         self._init_records()
         self._blade_loads = [np.zeros((self._n_load, 3)) for _ in self.blades]
+        self._tower_loads = None       # tower drag [N] at the tower stations (global)
         self._load_lead, self._load_back = 0.0, self.R
         self._blade_moments = [np.zeros((self._n_load, 3)) for _ in self.blades]
         mbs.Assemble()
@@ -460,7 +464,7 @@ class TurbineModel(SimulationModel):
             base = self.tower.body.root_position_ref
             Fb = Fy + f_in.sum(0)
             Mb = My + cross_rows(top_now - base, Fy) + cross_rows(pos - base, f_in).sum(0)
-            if getattr(self, "_tower_loads", None) is not None:     # tower drag
+            if self._tower_loads is not None:     # tower drag
                 tpos = self.tower.body.states(mbs, kin=tkin).position
                 f_ext = self._tower_loads @ self.R
                 Fb = Fb + f_ext.sum(0)
@@ -542,14 +546,6 @@ class TurbineModel(SimulationModel):
     def _before_run(self):
         self._top_reference_setup()
 
-    def _tower_strips(self, sec):
-        """(diameter [m], drag coefficient [-], strip length [m]) at the tower stations."""
-        arc = np.asarray(self.tower.body.stations, float)     # station arcs [m]
-        h = sec["height_m"].to_numpy() - sec["height_m"].iloc[0]
-        edges = np.concatenate([[arc[0]], 0.5 * (arc[1:] + arc[:-1]), [arc[-1]]])
-        return (np.interp(arc, h, sec["diameter_m"].to_numpy()),
-                np.interp(arc, h, sec["drag_coefficient"].to_numpy()), np.diff(edges))
-
     def tower_state_arrays(self, lead: float = 0.0) -> States:
         """Positions, frames and velocities of the tower stations (global frame)."""
         st = self.tower.body.states(self.mbs, lead=lead)
@@ -562,22 +558,6 @@ class TurbineModel(SimulationModel):
         f = np.asarray(forces, float)
         self._tower_loads = f
         self.tower.body.apply_loads(self.mbs, f @ self.R, np.zeros_like(f), lead=lead)
-
-    def _flexible_shaft(self, dt, omega0: float):
-        """The generator as a 1D rotational inertia J_g N^2 (low-speed side) on the rotor's
-        spin coordinate through the shaft's torsional spring and damper; returns its node and
-        coordinate marker, which the drive then holds or loads."""
-        mbs = self.mbs
-        gen = mbs.AddNode(eii.Node1D(referenceCoordinates=[0.0], initialVelocities=[omega0]))
-        mbs.AddObject(eii.ObjectRotationalMass1D(nodeNumber=gen,
-                                                 inertia=dt.rotor_side_generator_inertia_kgm2))
-        gm = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gen, coordinate=0))
-        rm = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.rotor_node, coordinate=3))
-        self.shaft_spring = mbs.AddObject(eii.CoordinateSpringDamper(
-            markerNumbers=[rm, gm], stiffness=dt.shaft_stiffness_nm_rad,
-            damping=dt.shaft_damping_nms_rad))
-        self.generator_node = gen
-        return gen, gm
 
     def drive_speed(self) -> float:
         """Speed [rad/s] the drive sees: the generator's (low-speed side) behind a flexible
