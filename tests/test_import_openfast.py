@@ -192,9 +192,13 @@ def test_a_rated_wind_the_bem_does_not_reach_warns():
     import dataclasses
 
     from aero.operating import operating_curve
-    defn = load_turbine("iwt-7.5-164")
+    iwt = load_turbine("iwt-7.5-164")
+    # the optimiser's strategy (docs/aero-hawt.md) given, so that it is not searched again
+    defn = dataclasses.replace(iwt, operation=dataclasses.replace(
+        iwt.operation, optimal_tsr=9.16, fine_pitch_deg=0.96))
     ok = operating_curve(defn, [8.0])[1]
     assert ok["warnings"] == []                       # 11.82 against 11.7: within 3 %
+    assert ok["rated_wind_m_s"] == pytest.approx(11.82, abs=0.02)
     bad = dataclasses.replace(defn, operation=dataclasses.replace(defn.operation,
                                                                   rated_wind_m_s=10.5))
     (w,) = operating_curve(bad, [8.0])[1]["warnings"]
@@ -272,3 +276,20 @@ def test_the_drivetrain_torsion_deck_is_the_same_turbine(nrel, tmp_path):
                  "--rated-wind", str(defn.operation.rated_wind_m_s), "--quiet"]) == 0
     dt = load_turbine(out)
     assert dt.drivetrain == defn.drivetrain and dt.blade == defn.blade and dt.tower == defn.tower
+
+
+def test_servodyn_with_rosco_points_to_its_discon_and_the_library(tmp_path):
+    """With ServoDyn's Bladed-style controller, its DLL_InFile (DISCON.IN) gives the operating
+    point without --discon, and the library pointer is recorded in PROVENANCE.md."""
+    deck = tmp_path / "deck"
+    shutil.copytree(DECK, deck)
+    fst = deck / "Main_Onshore.fst"
+    fst.write_text(fst.read_text().replace("5MW_Baseline/NREL5MW_SvD_Simple.dat",
+                                           "5MW_Baseline/NRELOffshrBsline5MW_Onshore_ServoDyn_ROSCO.dat"))
+    out = tmp_path / "o"
+    assert main(["import", "openfast", str(fst), "--out", str(out), "--rated-wind", "11.4",
+                 "--quiet"]) == 0
+    defn = load_turbine(out)
+    assert defn.operation.rated_power_w == 5e6 and defn.operation.optimal_tsr == 7.55
+    text = (out / "PROVENANCE.md").read_text()
+    assert "libdiscon.dll" in text and "DISCON.IN" in text

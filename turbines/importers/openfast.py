@@ -301,6 +301,11 @@ def _operation(main, ed, dt, discon, cut_in, cut_out, rated_wind, notes):
         if discon is None and sd.has("DLL_InFile") and sd.file("DLL_InFile") is not None \
                 and sd.file("DLL_InFile").is_file():
             discon = sd.file("DLL_InFile")
+    if sd is not None and sd.has("DLL_FileName") and sd.file("DLL_FileName") is not None:
+        # the definition has no controller slot: the pointer is recorded, not used
+        notes.append(f"controller: ServoDyn names the Bladed-style library "
+                     f"{sd.string('DLL_FileName')} (input file {sd.string('DLL_InFile')}); "
+                     "not imported (no controller in the definition)")
     gen_eff = sd.number("GenEff") / 100 if sd is not None else 1.0
     env = main if main.has("AirDens") else read_fast_file(main.file("AeroFile"))
     kw = dict(efficiency=gen_eff * dt.gearbox_efficiency, cut_in_wind_m_s=cut_in,
