@@ -9,8 +9,10 @@ speed, minimum speed, fine pitch, optimal tip-speed ratio).
 Frames (ElastoDyn -> this package, ``turbines.definition.frames``): ElastoDyn's ``ShftTilt`` and
 ``PreCone`` are negative for a rotor tilted up and coned upwind, the report's ``shaft_tilt_deg``
 and ``cone_deg`` positive; ``OverHang`` (along the tilted shaft, negative upwind) becomes the
-horizontal overhang and the hub height above the tower top. Every choice the deck leaves open
-is returned as a note (written to the output's PROVENANCE.md).
+horizontal overhang and the hub height above the tower top. ElastoDyn puts the blade root
+``HubRad`` from the apex along the coned blade axis, this package at ``hub_radius_m`` in the
+rotor plane (1.5 m and 2.5 deg: 1.4 mm radially, 65 mm axially). Every choice the deck leaves
+open is returned as a note (written to the output's PROVENANCE.md).
 """
 from __future__ import annotations
 

@@ -9,7 +9,8 @@ the yaw mass, the tower (outer diameter, wall layers, elastic properties) and ``
 imported: the tower is clamped at its base.
 
 Frames (windIO -> this package): the blade reference axis x (towards the suction side,
-negative = upwind prebend) is ``prebend_m`` along y_b; the 6x6 stiffness order is windIO's
+negative = upwind prebend) is ``prebend_m`` along y_b, its y (sweep) ``presweep_m`` = -y
+(sign unverified: the IEA files have no sweep); the 6x6 stiffness order is windIO's
 (shear x, shear y, axial, bending about x, bending about y, torsion), x flapwise, so K44 is the
 edgewise and K55 the flapwise bending stiffness. The off-diagonal couplings and the centre
 offsets are dropped (all centres on the reference axis); the notes say so.
@@ -94,7 +95,6 @@ def _material(doc: _Doc, name: str) -> Material:
 def _blade(doc: _Doc, notes):
     b = "components.blade"
     rg, rz = doc.series(f"{b}.reference_axis.z")
-    _, rx = doc.series(f"{b}.reference_axis.x")
     ry = np.interp(rg, *doc.series(f"{b}.reference_axis.y"))
     rx = np.interp(rg, *doc.series(f"{b}.reference_axis.x"))
     arc_of = np.concatenate([[0.0], np.cumsum(np.sqrt(np.diff(rx)**2 + np.diff(ry)**2
