@@ -161,7 +161,8 @@ class Drivetrain:
     DRIVETRAIN block). ``generator_inertia_kgm2`` is about the generator (high-speed) shaft;
     the rotor side sees it times ``gearbox_ratio``^2. ``shaft_stiffness_nm_rad`` and
     ``shaft_damping_nms_rad`` are the low-speed-shaft equivalent torsional spring and damper;
-    without a stiffness the shaft is rigid and the generator inertia is added to the rotor."""
+    without a stiffness the shaft is rigid and the generator inertia is added to the rotor.
+    Losses are ``operation.efficiency`` (the importers fold the gearbox's into it)."""
 
     gearbox_ratio: float = _num("-", "positive", "generator speed / rotor speed", default=1.0)
     generator_inertia_kgm2: float = _num("kg m^2", "nonneg", "about the generator shaft",
@@ -170,8 +171,6 @@ class Drivetrain:
                                                 "equivalent torsional stiffness", default=None)
     shaft_damping_nms_rad: float = _num("N m s/rad", "nonneg", "low-speed-shaft equivalent "
                                         "torsional damping", default=0.0)
-    gearbox_efficiency: float = _num("-", "fraction", "mechanical efficiency of the gearbox",
-                                     default=1.0)
 
     def __post_init__(self):
         if self.shaft_stiffness_nm_rad is not None and self.generator_inertia_kgm2 <= 0:

@@ -280,10 +280,9 @@ def import_openfast(fst, name: str | None = None, beamdyn=None, discon=None,
     drivetrain = Drivetrain(
         gearbox_ratio=ratio, generator_inertia_kgm2=ed.number("GenIner"),
         shaft_stiffness_nm_rad=ed.number("DTTorSpr") if ed.flag("DrTrDOF") else None,
-        shaft_damping_nms_rad=ed.number("DTTorDmp") if ed.flag("DrTrDOF") else 0.0,
-        gearbox_efficiency=ed.number("GBoxEff") / 100)
+        shaft_damping_nms_rad=ed.number("DTTorDmp") if ed.flag("DrTrDOF") else 0.0)
     notes.append("drivetrain: GBRatio, GenIner (high-speed shaft), DTTorSpr and DTTorDmp "
-                 f"(used only with DrTrDOF, here {ed.flag('DrTrDOF')}), GBoxEff")
+                 f"(used only with DrTrDOF, here {ed.flag('DrTrDOF')})")
     operation, op_sources = _operation(main, ed, drivetrain, discon, cut_in_m_s, cut_out_m_s,
                                        rated_wind_m_s, notes)
     sources += op_sources
@@ -310,7 +309,7 @@ def _operation(main, ed, dt, discon, cut_in, cut_out, rated_wind, notes):
                      "not imported (no controller in the definition)")
     gen_eff = sd.number("GenEff") / 100 if sd is not None else 1.0
     env = main if main.has("AirDens") else read_fast_file(main.file("AeroFile"))
-    kw = dict(efficiency=gen_eff * dt.gearbox_efficiency, cut_in_wind_m_s=cut_in,
+    kw = dict(efficiency=gen_eff * ed.number("GBoxEff") / 100, cut_in_wind_m_s=cut_in,
               cut_out_wind_m_s=cut_out, air_density_kg_m3=env.number("AirDens"),
               gravity_m_s2=main.number("Gravity", 9.81))
     if discon is not None:

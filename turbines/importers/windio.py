@@ -247,9 +247,9 @@ def import_windio(path, name: str | None = None, rated_wind_m_s: float | None = 
         gearbox_ratio=doc.number(f"{dt}.gearbox.gear_ratio", 1.0),
         generator_inertia_kgm2=float(np.ravel(gen["inertia"])[0]),
         shaft_stiffness_nm_rad=float(nac["spring_constant"]) if "spring_constant" in nac
-        else None, shaft_damping_nms_rad=float(nac.get("damping_coefficient", 0.0)),
-        gearbox_efficiency=doc.number(f"{dt}.gearbox.efficiency", 1.0))
-    notes.append("drivetrain: gear ratio and efficiency, the generator's axial inertia, the "
+        else None, shaft_damping_nms_rad=float(nac.get("damping_coefficient", 0.0)))
+    efficiency = efficiency * doc.number(f"{dt}.gearbox.efficiency", 1.0)
+    notes.append("drivetrain: gear ratio, the generator's axial inertia, the "
                  "drivetrain spring and damper; the nacelle body holds the drivetrain's mass "
                  "properties (generator mass included)")
     cut_in, cut_out = doc.number("assembly.cut_in_wind_speed"), doc.number(
@@ -263,7 +263,8 @@ def import_windio(path, name: str | None = None, rated_wind_m_s: float | None = 
         efficiency=efficiency, optimal_tsr=doc.number("control.optimal_tsr"),
         fine_pitch_deg=doc.number("control.fine_pitch"))
     notes.append(f"operation: speeds [rpm], fine pitch and optimal tip-speed ratio from control; "
-                 f"efficiency {efficiency:g} (windIO gives none)")
+                 f"efficiency {efficiency:g} (--efficiency times the gearbox's; windIO gives no "
+                 "generator efficiency)")
     defn = TurbineDefinition(name=name or path.stem,
                              description=f"imported from windIO file {path.name}",
                              layout=layout, operation=op, blade=blade, tower=tower,
