@@ -56,8 +56,9 @@ def optimum(rotor: RotorGeometry, options: BEMOptions = BEMOptions(), wind: floa
 def cp_lambda(defn, tsrs, pitches, wind: float = 8.0, rotor: RotorGeometry | None = None,
               options: BEMOptions = BEMOptions(), progress=None) -> list[dict]:
     """Power, thrust and torque coefficients at tip-speed ratios ``tsrs`` and pitch angles
-    ``pitches`` [rad], hub-height ``wind`` [m/s] (without Reynolds dependence the coefficients
-    do not depend on it; the shear and tilt of the definition do count). Cq = Q / (q pi R^3).
+    ``pitches`` [rad], uniform hub-height ``wind`` [m/s] (without Reynolds dependence the
+    coefficients do not depend on it); the definition's tilt and cone count (azimuth sectors).
+    Cq = Q / (q pi R^3), R the coned tip radius.
     Returns points with tsr, pitch_deg, cp, ct, cq, converged; ``progress(done, total)``."""
     rotor = rotor or RotorGeometry.from_turbine(defn)
     R = rotor.tip_radius
@@ -98,14 +99,15 @@ def operating_curve(defn, winds, rotor: RotorGeometry | None = None,
     report = progress or (lambda done, total: None)
     total = len(winds) + 11
     report(0, total)
-    if op.optimal_tsr is not None and op.fine_pitch_deg is not None:
-        best = Optimum(op.optimal_tsr, 0.0, 0.0)           # both set: nothing to optimise
+    # the definition's operating strategy replaces the optimiser's choice where it is given
+    found = None
+    if op.optimal_tsr is None or op.fine_pitch_deg is None:
+        found = optimum(rotor, options, progress=lambda d, n: report(10 * d / n, total))
+    if op.optimal_tsr is None and op.fine_pitch_deg is None:
+        best = found
     else:
-        best = optimum(rotor, options, progress=lambda d, n: report(10 * d / n, total))
-    if op.optimal_tsr is not None or op.fine_pitch_deg is not None:
-        # the definition's operating strategy replaces the optimiser's choice
-        tsr = best.tsr if op.optimal_tsr is None else op.optimal_tsr
-        pitch = best.pitch if op.fine_pitch_deg is None else np.radians(op.fine_pitch_deg)
+        tsr = found.tsr if op.optimal_tsr is None else op.optimal_tsr
+        pitch = found.pitch if op.fine_pitch_deg is None else np.radians(op.fine_pitch_deg)
         best = Optimum(tsr, pitch, solve(rotor, 8.0, tsr * 8.0 / R, pitch, options=options).cp)
     report(10, total)
     w_min = op.min_rotor_speed_rpm * np.pi / 30

@@ -20,6 +20,7 @@ import pandas as pd
 
 from aero.bem import HIGH_INDUCTION, BEMOptions
 from aero.operating import cp_lambda, operating_curve
+from aero.polars import PolarError
 from aero.unsteady import UNSTEADY_MODELS
 from aero.vawt import STREAMTUBE_MODELS
 from turbines import DefinitionError, list_turbines, load_turbine
@@ -472,7 +473,7 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         return args.func(args)
-    except DefinitionError as exc:
+    except (DefinitionError, PolarError) as exc:     # bad input: one line
         print(f"flexrotor: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:        # flexrotor info ... | head: the reader left, nothing lost

@@ -63,6 +63,7 @@ class AeroCoupling(Coupling):
                              f"(got {bad[0]!r})")
         self.station_blades = tuple(station_blades)
         self.forces = None
+        self.tower_force = None        # total tower drag [N] of the last update
 
     def update(self, model: TurbineModel, t_eval: float, lead: float) -> None:
         st = model.blade_state_arrays(lead)
@@ -105,7 +106,7 @@ class AeroCoupling(Coupling):
                "aeroPower": torque * model.rotor_speed(),
                "hubWindSpeed": self.wind.hub_speed(self.time),
                "stalledFraction": self.aero.stalled_fraction}
-        if getattr(self, "tower_force", None) is not None:
+        if self.tower_force is not None:
             out.update({f"towerDrag_{a}": float(v) for a, v in zip("xyz", self.tower_force)})
         fl = self.aero.flow
         for b in self.station_blades:

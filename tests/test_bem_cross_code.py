@@ -67,9 +67,10 @@ def test_multiple_roots_at_tsr12_pitch2(rotor):
     assert np.count_nonzero(f[:-1] * f[1:] <= 0) == 3
 
 
-def test_cli_cp_lambda_is_the_peer_setup_on_the_full_model():
-    """flexrotor steady --tsr --pitch: Cp = Cq TSR, and the curve's points are the BEM of the
-    definition at those tip-speed ratios (8 m/s reference wind, tilt and cone included)."""
+def test_cli_cp_lambda_prints_the_bem_of_the_definition():
+    """flexrotor steady --tsr --pitch (plumbing; the physics check is the welib comparison
+    above): the pitch x TSR grid in order, Cp = Cq TSR, and each point the steady BEM of the
+    definition at that tip-speed ratio (8 m/s reference wind, tilt and cone included)."""
     import json
     import subprocess
     import sys
@@ -90,8 +91,6 @@ def test_cli_cp_lambda_is_the_peer_setup_on_the_full_model():
     p = pts[4]
     r = solve(rotor, 8.0, 9.5 * 8.0 / rotor.tip_radius, 0.0, options=BEMOptions())
     assert (p["cp"], p["ct"]) == pytest.approx((r.cp, r.ct), rel=1e-12)
-    # the full model at the peer's optimum: the gap that docs/aero-hawt.md takes apart
-    assert 0.40 < p["cp"] < 0.43
 
 
 def test_cli_cp_lambda_warns_beyond_betz(monkeypatch, capsys):

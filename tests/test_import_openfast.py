@@ -293,3 +293,22 @@ def test_servodyn_with_rosco_points_to_its_discon_and_the_library(tmp_path):
     assert defn.operation.rated_power_w == 5e6 and defn.operation.optimal_tsr == 7.55
     text = (out / "PROVENANCE.md").read_text()
     assert "libdiscon.dll" in text and "DISCON.IN" in text
+
+
+def test_a_polar_short_of_the_full_circle_is_one_line(tmp_path, capsys):
+    """AirfoilInfo tables the blade models cannot use (-90..90 deg) are refused at import,
+    naming the file, instead of a traceback at the first BEM solve."""
+    deck = tmp_path / "deck"
+    shutil.copytree(DECK, deck)
+    af = deck / "5MW_Baseline" / "Airfoils" / "DU21_A17.dat"
+    lines = af.read_text().splitlines()
+    i = next(k for k, line in enumerate(lines) if "NumAlf" in line)
+    n = int(lines[i].split()[0])
+    rows = [r for r in lines[i + 3:i + 3 + n] if -90 <= float(r.split()[0]) <= 90]
+    lines[i] = lines[i].replace(str(n), str(len(rows)), 1)
+    lines[i + 3:i + 3 + n] = rows
+    af.write_text("\n".join(lines) + "\n")
+    assert main(["import", "openfast", str(deck / "Main_Onshore.fst"), "--out",
+                 str(tmp_path / "o"), "--discon", str(DISCON), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "DU21_A17.dat" in err[0] and "-180..180" in err[0]

@@ -107,3 +107,18 @@ def test_a_file_that_breaks_the_schema_is_one_line(tmp_path, capsys, raw):
     assert main(["import", "windio", str(f), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "number_of_blades" in err[0] and "bad.yaml" in err[0]
+
+
+def test_a_missing_entry_is_one_line_without_validation(tmp_path, capsys, raw):
+    """Without the schema check, an entry the importer needs and the file lacks still ends in
+    one line naming the file."""
+    bad = dict(raw)
+    bad["components"] = dict(raw["components"])
+    bad["components"]["hub"] = {k: v for k, v in raw["components"]["hub"].items()
+                                if k != "elastic_properties"}
+    f = tmp_path / "nohub.yaml"
+    f.write_text(yaml.safe_dump(bad))
+    assert main(["import", "windio", str(f), "--out", str(tmp_path / "o"), "--no-validate",
+                 "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "nohub.yaml" in err[0] and "elastic_properties" in err[0]

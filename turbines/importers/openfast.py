@@ -83,6 +83,11 @@ def _airfoils(ad: FastFile, notes):
     for rel in names:
         path = (ad.path.parent / rel).resolve()
         af = read_airfoil(path)
+        if af["alpha_deg"][0] > -180 + 1e-6 or af["alpha_deg"][-1] < 180 - 1e-6:
+            raise DefinitionError(f"the polar spans {af['alpha_deg'][0]:g}.."
+                                  f"{af['alpha_deg'][-1]:g} deg; the blade models need "
+                                  "-180..180 (extrapolate it, e.g. Viterna, before importing)",
+                                  str(path), "NumAlf")
         table = pd.DataFrame({"alpha_deg": af["alpha_deg"], "cl": af["cl"], "cd": af["cd"],
                               "cm": af["cm"]})
         table = validate_frame(table, schema.POLAR, str(path))

@@ -152,6 +152,11 @@ def _polars(doc: _Doc, notes):
                                   where) from None
         if abs(alpha[0]) < 3.5:            # radians (windIO 1) to degrees
             table["alpha_deg"] = np.degrees(alpha)
+        a_deg = table["alpha_deg"].to_numpy()
+        if a_deg[0] > -180 + 1e-6 or a_deg[-1] < 180 - 1e-6:
+            raise DefinitionError(f"the polar spans {a_deg[0]:g}..{a_deg[-1]:g} deg; the blade "
+                                  "models need -180..180 (extrapolate it, e.g. Viterna)",
+                                  doc.source, f"{where}.polars")
         polars.append(Polar(str(af["name"]), 100 * float(af["rthick"]),
                             float(rs.get("re", 0.0)),
                             validate_frame(table, schema.POLAR, f"{doc.source} {where}")))
@@ -215,7 +220,17 @@ def import_windio(path, name: str | None = None, rated_wind_m_s: float | None = 
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
         raise DefinitionError(f"invalid YAML: {str(exc).splitlines()[0]}", str(path)) from None
-    doc = _Doc(data, str(path))
+    try:
+        return _import(_Doc(data, str(path)), path, name, rated_wind_m_s, efficiency)
+    except DefinitionError:
+        raise
+    except (KeyError, IndexError, TypeError, ValueError) as exc:
+        # a mapping entry the schema requires but the file lacks (or gives in another shape)
+        raise DefinitionError(f"missing or malformed entry ({type(exc).__name__}: {exc})",
+                              str(path)) from None
+
+
+def _import(doc: _Doc, path: Path, name, rated_wind_m_s, efficiency) -> Imported:
     notes: list[str] = []
     struct, geometry = _blade(doc, notes)
     blade = Blade(structure=validate_frame(struct, schema.BLADE_STRUCTURE, doc.source),

@@ -249,7 +249,7 @@ def _energy(M, v, idx):
 SHAFT_ENERGY_SHARE = 0.3
 
 
-def _turbine_label(model, M, v, K=None):
+def _turbine_label(model, M, v, K):
     mbs = model.mbs
     blade_e, blade_amp, fams = [], [], []
     for _k, body in enumerate(model.blades):
@@ -273,11 +273,10 @@ def _turbine_label(model, M, v, K=None):
         e_rotor += _energy(M, v, [g])
         r, q = v[rotor_idx[3]], v[g]
         twist = abs(r - q) > 0.1 * max(abs(r), abs(q))
-        if K is not None:
-            k_shaft = mbs.GetObjectParameter(model.shaft_spring, "stiffness")
-            e_total = abs(np.real(np.conj(v) @ K @ v))
-            if twist and k_shaft * abs(r - q) ** 2 > SHAFT_ENERGY_SHARE * e_total:
-                return "drivetrain torsion", 0.0
+        k_shaft = mbs.GetObjectParameter(model.shaft_spring, "stiffness")
+        e_total = abs(np.real(np.conj(v) @ K @ v))
+        if twist and k_shaft * abs(r - q) ** 2 > SHAFT_ENERGY_SHARE * e_total:
+            return "drivetrain torsion", 0.0
     e_blades = sum(blade_e)
     if all(f == "rigid" for f in fams):      # rigid blades turn with the rotor
         e_rotor, e_blades = e_rotor + e_blades, 0.0

@@ -125,7 +125,7 @@ def add_blade(mbs, blade, options: BodyOptions = BodyOptions(), root_position=(0
     ``rotation_point_body`` (body frame; default: the ``angular_velocity`` axis through
     ``rotation_centre``).
     """
-    if getattr(blade, "damping", None):
+    if blade.damping:
         options = options.replace(base_damping=blade.damping)
     o = np.asarray(root_position, float)
     R = np.asarray(root_rotation, float)
@@ -220,7 +220,7 @@ def add_tower(mbs, tower, options: BodyOptions = BodyOptions(), base_position=(0
     """
     if options.model not in ("beam", "cms"):
         raise DefinitionError("a tower is a 'beam' or 'cms' body", None, "model", options.model)
-    if getattr(tower, "damping", None):
+    if tower.damping:
         options = options.replace(base_damping=tower.damping)
     o = np.asarray(base_position, float)
     Rb = np.asarray(base_rotation, float)       # (simulation frame <- tower frame: x, y, z up)
