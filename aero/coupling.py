@@ -25,6 +25,7 @@ import numpy as np
 from turbines.definition.frames import cross_rows as _cross
 from turbines.registry import Registry
 
+from . import kernels
 from .bem import (
     BEMOptions,
     RotorGeometry,
@@ -33,7 +34,7 @@ from .bem import (
     skew_geometry,
     turning,
 )
-from .polars import StallTables
+from .polars import StallTables, StationPolars
 from .unsteady import UNSTEADY_MODELS, UnsteadySections
 
 #: induction dynamics of the time-domain BEM
@@ -90,11 +91,15 @@ class UnsteadyBEM:
         apparent mass, with or without the separation dynamics; the induction sees the
         resulting lift and drag. 'dynamic-stall' replaces ``dynamic_stall`` (Oye), which it
         contains; the two together are refused.
+    kernel : {'auto', 'numpy', 'numba'}
+        The compiled station kernel (:mod:`aero.kernels`, numba, an optional extra) where it
+        covers the options ('auto'), or always the numpy code; 'numba' insists.
     """
 
     def __init__(self, rotor: RotorGeometry, inflow: str = "oye",
                  options: BEMOptions = BEMOptions(), relax_s: float = 0.05,
-                 warm_start: bool = True, dynamic_stall: bool = False, unsteady: str = "none"):
+                 warm_start: bool = True, dynamic_stall: bool = False, unsteady: str = "none",
+                 kernel: str = "auto"):
         UNSTEADY_MODELS.get(unsteady)
         if dynamic_stall and unsteady != "none":
             raise ValueError("Oye's dynamic stall (dynamic_stall) and the unsteady section "
@@ -115,6 +120,9 @@ class UnsteadyBEM:
         self.t_old = None
         self._flow = self._flow_cache = None
         self._skew = None          # (chi_0, r/R cos psi) of the last call with skewed_wake
+        if kernel not in ("auto", "numpy", "numba"):
+            raise ValueError(f"kernel: 'auto', 'numpy' or 'numba' (got {kernel!r})")
+        self.kernel, self._kernel_ok = kernel, None
 
     def loads(self, t: float, wind_velocity: np.ndarray, position: np.ndarray,
               rotation: np.ndarray, velocity: np.ndarray, hub_centre: np.ndarray,
@@ -128,6 +136,9 @@ class UnsteadyBEM:
         reference speed for the dynamic-inflow time constants [m/s], ``angular_velocity``
         (B,n,3) [rad/s] of the station frames (needed by the unsteady section models).
         """
+        if self.W is not None and self._use_kernel:
+            return self._kernel_loads(t, wind_velocity, position, rotation, velocity,
+                                      hub_centre, np.asarray(shaft_axis, float), hub_wind_speed)
         r = self.rotor
         axis = np.asarray(shaft_axis, float)
         p_rel = position - hub_centre
@@ -152,6 +163,9 @@ class UnsteadyBEM:
             if self.warm_start:
                 self._warm_start(rotation, Vx, Vy, e_n, e_t, e_s, radius)
             self.W_int = self.W.copy()
+        if self._use_kernel:
+            return self._kernel_loads(t, wind_velocity, position, rotation, velocity,
+                                      hub_centre, axis, hub_wind_speed)
         # the air relative to the section is u = un e_n - ut e_t (in the plane normal to e_s);
         # a skewed wake redistributes the axial induced velocity over the disc (Pitt and
         # Peters), applied to the loads while W keeps the momentum balance (as the steady
@@ -188,6 +202,42 @@ class UnsteadyBEM:
             self._update_induction(t, np.arctan2(un_b, ut), cl_b, cd_b, Vx, Vy, radius,
                                    hub_wind_speed)
         self._flow = (alpha, Vx, Vy, speed, Np, Tp, phi)
+        self._flow_cache = None
+        return force, moment
+
+    @property
+    def _use_kernel(self) -> bool:
+        """The compiled kernel (:mod:`aero.kernels`) covers this configuration."""
+        if self._kernel_ok is None:
+            o, r = self.options, self.rotor
+            self._kernel_ok = bool(
+                self.kernel != "numpy" and kernels.AVAILABLE and self.unsteady == "none"
+                and self.stall is None and not o.skewed_wake and o.high_induction == "buhl"
+                and isinstance(r.polars, StationPolars) and np.ndim(r.chord) == 1
+                and np.ndim(r.width) == 1)
+            if self.kernel == "numba" and not self._kernel_ok:
+                raise ValueError("kernel='numba': numba is not installed or these options "
+                                 "(unsteady, dynamic stall, skewed wake, high induction "
+                                 "other than buhl) run only in numpy")
+        return self._kernel_ok
+
+    def _kernel_loads(self, t, wind, position, rotation, velocity, hub, axis, v0):
+        """:meth:`loads` through :func:`aero.kernels.bem_step` (same equations, one loop)."""
+        r, o = self.rotor, self.options
+        first = self.t_old is None
+        dt = 0.0 if first else max(t - self.t_old, 0.0)
+        if self.W_qs_old is None or first:
+            self.W_qs_old = np.zeros_like(self.W)
+        flags = np.array([o.tip_loss, o.hub_loss, o.wake_rotation, o.tangential_loss,
+                          o.drag_in_induction])
+        p = r.polars
+        force, moment, flow = kernels.bem_step(
+            wind, position, rotation, velocity, hub, axis, self.W, self.W_int, self.W_qs_old,
+            p.data, p._a0, p._da, np.asarray(r.chord, float), np.asarray(r.width, float),
+            r.air_density, r.blades, r.tip_radius, r.hub_radius, flags, dt, self.relax_s, v0,
+            self.inflow == "oye")
+        self.t_old = t
+        self._flow = tuple(flow[..., i] for i in range(7))
         self._flow_cache = None
         return force, moment
 

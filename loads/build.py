@@ -149,7 +149,7 @@ def simulate(config: RunConfig, progress=None, defn=None) -> pd.DataFrame:
     coupling's, units in ``df.attrs['units']``, warnings in ``df.attrs['warnings']``."""
     defn = defn or load_turbine(config.turbine.name, config.turbine.variant)
     model, coupling = build(config, defn)
-    h = config.time_step_s or default_time_step(config, defn.kind)
+    h = config.time_step_s or default_time_step(config, defn.kind, defn)
     df = model.run(config.duration_s, h=h, on_step=coupling, output_dt=config.outputs.dt_s,
                    progress=progress, extra_channels=getattr(coupling, "channels", None))
     df.attrs["warnings"] = stall_warnings(df, h)

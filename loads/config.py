@@ -253,13 +253,47 @@ class RunConfig(Config):
         _check_output_interval(self, self.time_step_s)
 
 
-def default_time_step(config: RunConfig, kind: str) -> float:
-    """The step [s] when none is given: HAWT 0.02; VAWT 0.04 for tabulated loads on rigid or
-    cms blades, 0.02 for live streamtube loads and beam blades (docs/xrotor.md)."""
+#: the longest default step [s] of a HAWT case in attached flow, and of one that needs a finer
+#: step (docs/aero-hawt.md, "Default time step": h = 0.04 s against 0.01 s keeps means within
+#: 0.1 % and scatter within 1 % in attached flow, wind steps and pitched operation; stall,
+#: pitch manoeuvres, beam blades and cases without aerodynamic damping keep 0.02 s)
+HAWT_STEP_S = {"attached": 0.04, "fine": 0.02}
+
+
+def hawt_step_kind(config: RunConfig, definition=None) -> str:
+    """'attached' or 'fine': which default step a HAWT case gets. Fine: no live BEM (the
+    structure alone, unmeasured at 0.04 s), beam blades, a pitch series (manoeuvres), a parked
+    or standing rotor, or wind above the definition's rated speed at (near) fine pitch (the
+    blades stall)."""
+    d = config.drive
+    if (config.aero.model != "bem" or config.structure.blade.model == "beam"
+            or d.pitch_file is not None or d.mode == "parked"
+            or d.speed_rpm == 0.0 or d.omega_rad_s == 0.0):
+        return "fine"
+    op = getattr(definition, "operation", None)
+    if op is not None:
+        w = config.wind
+        wind = max(w.speed_m_s, w.step_to_m_s or 0.0) if w.kind != "file" else w.speed_m_s
+        fine_pitch = op.fine_pitch_deg if op.fine_pitch_deg is not None else 0.0
+        if wind > op.rated_wind_m_s and d.pitch_deg < fine_pitch + 2.0:
+            return "fine"
+    return "attached"
+
+
+def default_time_step(config: RunConfig, kind: str, definition=None) -> float:
+    """The step [s] when none is given. HAWT: :data:`HAWT_STEP_S` by :func:`hawt_step_kind`;
+    VAWT 0.04 for tabulated loads on rigid or cms blades, 0.02 for live streamtube loads and
+    beam blades (docs/xrotor.md). With an output interval that the step does not divide, the
+    largest step below it that does (0.1 s output at 0.04 s: 0.0333 s)."""
     if kind == "hawt":
-        return 0.02
-    fine = config.aero.model == "streamtube" or config.structure.blade.model == "beam"
-    return 0.02 if fine else 0.04
+        h = HAWT_STEP_S[hawt_step_kind(config, definition)]
+    else:
+        fine = config.aero.model == "streamtube" or config.structure.blade.model == "beam"
+        h = 0.02 if fine else 0.04
+    dt = config.outputs.dt_s
+    if dt is not None and not is_step_multiple(dt, h):
+        h = dt / np.ceil(dt / h - 1e-9)
+    return float(h)
 
 
 def _check_output_interval(config: RunConfig, h: float | None, source: str | None = None):

@@ -64,6 +64,7 @@ class AeroCoupling(Coupling):
         self.station_blades = tuple(station_blades)
         self.forces = None
         self.tower_force = None        # total tower drag [N] of the last update
+        self._station_names = None     # per-station channel names, built at the first record
 
     def update(self, model: TurbineModel, t_eval: float, lead: float) -> None:
         st = model.blade_state_arrays(lead)
@@ -109,13 +110,14 @@ class AeroCoupling(Coupling):
         if self.tower_force is not None:
             out.update({f"towerDrag_{a}": float(v) for a, v in zip("xyz", self.tower_force)})
         fl = self.aero.flow
-        for b in self.station_blades:
-            for j, arc in enumerate(model.load_stations.arc):
-                tag = f"{b}_{arc:.1f}m"
-                out[f"alpha_{tag}"] = float(fl.alpha[b - 1, j])
-                out[f"axialInduction_{tag}"] = float(fl.a[b - 1, j])
-                out[f"normalForce_{tag}"] = float(fl.Np[b - 1, j])
-                out[f"tangentialForce_{tag}"] = float(fl.Tp[b - 1, j])
+        if self._station_names is None:          # the same columns at every record
+            self._station_names = [
+                f"{q}_{b}_{arc:.1f}m" for b in self.station_blades
+                for arc in model.load_stations.arc
+                for q in ("alpha", "axialInduction", "normalForce", "tangentialForce")]
+        rows = [b - 1 for b in self.station_blades]
+        values = np.stack([fl.alpha[rows], fl.a[rows], fl.Np[rows], fl.Tp[rows]], -1)
+        out.update(zip(self._station_names, values.ravel().tolist()))
         return self.CHANNELS.with_units(out)
 
 
@@ -126,15 +128,15 @@ def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,
                 tower: BodyOptions | None = BodyOptions(model="cms"), gravity: bool = True,
                 inflow: str = "oye", dynamic_stall: bool = False, unsteady: str = "none",
                 duration: float = 60.0,
-                h: float = 0.02, ramp_s: float = 0.0, bem: BEMOptions = BEMOptions(),
+                h: float | None = None, ramp_s: float = 0.0, bem: BEMOptions = BEMOptions(),
                 output_dt: float | None = None, midstep_loads: bool = True,
                 station_channel_blades: tuple = (1,)) -> RunConfig:
     """The run configuration of a HAWT in steady (uniform or sheared, optionally yawed) wind
     at an imposed rotor speed [rpm] (default: the definition's rated speed) and fixed pitch
     [deg] with live BEM: a keyword shortcut to :class:`~loads.config.RunConfig` (``turbine``
     a shipped name or a definition folder, e.g. an imported one; ``tower=None``: rigid tower;
-    ``output_dt=None``: 0.05 s rounded to whole steps). Run it with
-    :func:`loads.build.simulate`."""
+    ``output_dt=None``: 0.05 s rounded to whole steps; ``h=None``: the case kind's default
+    step, :func:`loads.config.default_time_step`). Run it with :func:`loads.build.simulate`."""
     return RunConfig(
         name="steady-wind", turbine=TurbineRef(turbine, variant),
         structure=StructureConfig(blade=blade, tower=tower or BodyOptions(model="rigid"),

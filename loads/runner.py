@@ -161,7 +161,7 @@ def run_case(case: RunConfig, out_dir, progress: bool = True) -> dict:
                 raise DefinitionError(f"unknown channel; the model has {len(known)} channels "
                                       f"(e.g. {sorted(known)[:6]})", case.name,
                                       "outputs.channels", missing[0])
-        h = case.time_step_s or default_time_step(case, defn.kind)
+        h = case.time_step_s or default_time_step(case, defn.kind, defn)
         with Bar(case.name, "s", quiet=not progress) as bar:
             df = model.run(case.duration_s, h=h, on_step=coupling,
                            output_dt=case.outputs.dt_s, progress=bar, extra_channels=extra)

@@ -91,13 +91,23 @@ def test_run_configuration_refuses_an_output_interval_off_the_step_grid(tmp_path
     with pytest.raises(DefinitionError, match="whole multiple") as exc:
         RunConfig.from_dict({"time_step_s": 0.02, "outputs": {"dt_s": 0.05}})
     assert exc.value.field == "outputs.dt_s"
-    # with the VAWT's default step (0.04 s for tabulated loads), checked when the turbine is known
+    # an explicit step off the output grid is refused when the turbine is known
     case = tmp_path / "c.yaml"
     case.write_text(yaml.safe_dump({"turbine": "xrotor", "aero": {"model": "tabulated"},
-                                    "outputs": {"dt_s": 0.1}}))
+                                    "time_step_s": 0.04, "outputs": {"dt_s": 0.1}}))
     with pytest.raises(DefinitionError, match=r"0\.04 s") as exc:
         load_cases(case)
     assert exc.value.field == "outputs.dt_s" and str(case) in str(exc.value)
+    # a default step gives way to the output interval: the largest step below the kind's
+    # default that divides it (VAWT tabulated 0.04 s, HAWT attached flow 0.04 s -> 0.1 / 3)
+    from loads.config import default_time_step
+    from turbines import load_turbine
+    vawt = RunConfig.from_dict({"turbine": {"name": "xrotor"}, "aero": {"model": "tabulated"},
+                                "outputs": {"dt_s": 0.1}})
+    assert default_time_step(vawt, "vawt") == pytest.approx(0.1 / 3, rel=1e-12)
+    hawt = RunConfig.from_dict({"aero": {"model": "bem"}, "outputs": {"dt_s": 0.1}})
+    assert default_time_step(hawt, "hawt", load_turbine("iwt-7.5-164")) == pytest.approx(0.1 / 3)
+    assert default_time_step(RunConfig.from_dict({"aero": {"model": "bem"}}), "hawt") == 0.04
 
 
 def test_progress_reaches_the_end():

@@ -47,7 +47,8 @@ def main():
     ref = rigid_states = None
     for name, opts in TABLE1:
         case = steady_wind(wind_speed=11.0, pitch_deg=0.96, blade=opts, tower=None,
-                              gravity=False, inflow="quasi-steady", duration=16.0, output_dt=0.1)
+                              gravity=False, inflow="quasi-steady", duration=16.0, output_dt=0.1,
+                              h=0.02)
         model, coupling = build(case)
         df = model.run(case.duration_s, h=case.time_step_s, on_step=coupling,
                        output_dt=case.outputs.dt_s,

@@ -28,18 +28,23 @@ class ChannelSet:
         self._exact = {c.name: c for c in self.channels if not c.name.endswith("*")}
         self._families = sorted((c for c in self.channels if c.name.endswith("*")),
                                 key=lambda c: -len(c.name))
+        self._matched: dict = {}     # column -> declaration (records repeat the same columns)
 
     def __add__(self, other: ChannelSet) -> ChannelSet:
         return ChannelSet(self.channels + other.channels)
 
     def spec(self, column: str) -> Channel:
         """The declaration ``column`` falls under; KeyError if it has none."""
-        if column in self._exact:
-            return self._exact[column]
-        for fam in self._families:
-            if column.startswith(fam.name[:-1]):
-                return fam
-        raise KeyError(f"channel {column!r} is not declared")
+        found = self._matched.get(column)
+        if found is not None:
+            return found
+        found = self._exact.get(column)
+        if found is None:
+            found = next((f for f in self._families if column.startswith(f.name[:-1])), None)
+        if found is None:
+            raise KeyError(f"channel {column!r} is not declared")
+        self._matched[column] = found
+        return found
 
     def __contains__(self, column: str) -> bool:
         try:

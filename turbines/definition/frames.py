@@ -174,6 +174,37 @@ def interpolate_rotation(R0, R1, xi) -> np.ndarray:
     return R0 @ rotation_from_vector(np.asarray(xi, dtype=float)[..., None] * rel)
 
 
+def euler_parameter_frames(ep, ep_t, ep_tt=None):
+    """Rotation matrices (..., 3, 3) (global <- body), global angular velocities and
+    accelerations (..., 3) [rad/s, rad/s^2] of Euler parameters ep = (e0, e1, e2, e3) (...,
+    4) (e0 the scalar part, Exudyn's ``NodeRigidBodyEP``) and their time derivatives.
+
+    omega = G ep_t with G = 2 [[-e1, e0, -e3, e2], [-e2, e3, e0, -e1], [-e3, -e2, e1, e0]];
+    alpha = G ep_tt (G_t ep_t vanishes identically). The matrix is evaluated from the
+    parameters as they are (not renormalised), as Exudyn evaluates its node outputs."""
+    ep = np.asarray(ep, dtype=float)
+    e0, e1, e2, e3 = ep[..., 0], ep[..., 1], ep[..., 2], ep[..., 3]
+    A = np.empty((*ep.shape[:-1], 3, 3))
+    A[..., 0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
+    A[..., 0, 1] = 2 * (e1 * e2 - e0 * e3)
+    A[..., 0, 2] = 2 * (e1 * e3 + e0 * e2)
+    A[..., 1, 0] = 2 * (e1 * e2 + e0 * e3)
+    A[..., 1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
+    A[..., 1, 2] = 2 * (e2 * e3 - e0 * e1)
+    A[..., 2, 0] = 2 * (e1 * e3 - e0 * e2)
+    A[..., 2, 1] = 2 * (e2 * e3 + e0 * e1)
+    A[..., 2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+    G = np.empty((*ep.shape[:-1], 3, 4))
+    G[..., 0, :] = np.stack([-e1, e0, -e3, e2], -1)
+    G[..., 1, :] = np.stack([-e2, e3, e0, -e1], -1)
+    G[..., 2, :] = np.stack([-e3, -e2, e1, e0], -1)
+    G *= 2.0
+    omega = (G @ np.asarray(ep_t, dtype=float)[..., None])[..., 0]
+    if ep_tt is None:
+        return A, omega, None
+    return A, omega, (G @ np.asarray(ep_tt, dtype=float)[..., None])[..., 0]
+
+
 def cross_rows(a, b) -> np.ndarray:
     """Cross product of 3-vectors, or row-wise of (..., 3) arrays broadcast against each other
     (np.cross costs about ten times more for the small arrays of a time step)."""

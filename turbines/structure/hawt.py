@@ -25,7 +25,6 @@ import numpy as np
 
 from ..channels import Channel, ChannelSet
 from ..definition import TurbineDefinition, frames
-from ..definition.frames import cross_rows
 from ..errors import DefinitionError
 from ..typed import Config, option
 from .bodies import (
@@ -39,6 +38,7 @@ from .bodies import (
     blade_stations,
 )
 from .drive import Drive, DriveElement
+from .hawt_channels import HawtChannels
 from .hawt_parts import add_flexible_shaft, tower_strips
 from .mass import MassProperties, inertia6, rna_rigid_body
 from .simulation import SimulationModel
@@ -117,7 +117,7 @@ CHANNELS = ChannelSet([
 CHANNEL_UNITS = CHANNELS.exact_units()
 
 
-class TurbineModel(SimulationModel):
+class TurbineModel(HawtChannels, SimulationModel):
     """The assembled turbine. Use :meth:`run` to simulate; :meth:`blade_states` and
     :meth:`apply_blade_loads` (global frame arrays) are what an aerodynamic model needs."""
 
@@ -383,166 +383,6 @@ class TurbineModel(SimulationModel):
         positive speed): the drive constraint's reaction, or the generator torque."""
         return self.drive.torque()
 
-    def channels(self, time: float | None = None) -> dict:
-        """All output channels at the current state (see :func:`channel_units`); ``time`` is the
-        state's time (inside a pre-step hook Exudyn already reports the step's end time)."""
-        mbs, R = self.mbs, self.R
-        t = mbs.systemData.GetTime() if time is None else time
-        omega = self.rotor_speed()
-        phi = float(self._out(self.rotor_node, "Coordinates")[3])
-        q = self.shaft_torque()
-        ch = {"time": t, "rotorSpeed": omega, "rotorAzimuth": phi % (2 * np.pi),
-              "driveTorque": q, "generatorTorque": q, "generatorPower": q * omega}
-        ch["generatorSpeed"], ch["shaftTwist"] = omega * self.gearbox_ratio, 0.0
-        if self.generator_node is not None:
-            w_gen = self.drive_speed()
-            ch["generatorPower"] = q * w_gen
-            ch["generatorSpeed"] = w_gen * self.gearbox_ratio
-            gen_angle = np.ravel(self._out(self.generator_node, "Coordinates"))[0]
-            ch["shaftTwist"] = phi - float(gen_angle)
-        pitch = np.radians(self._pitch(t))
-        top_now = self._out(self.nacelle_node, "Position")
-        blade_sums = []
-        R_rotor = self._rotor_rotation()
-        # loads applied for a state ``lead`` ahead are turned back with the rotor (sim frame):
-        # at 10 rpm and lead 0.02 s that is 1.2 deg, 2 % of the mean edge root moment
-        w_rotor = self._out(self.rotor_node, "AngularVelocity")
-        self._load_back = (self.R @ frames.rotation_from_vector(-w_rotor * self._load_lead).T
-                           if self._load_lead else self.R)
-        for k, (pts, pos, p0, Rr) in enumerate(self._blade_channel_kinematics()):
-            n = k + 1
-            psi0, R0 = self._root0[k]
-            ch[f"azimuth_{n}"] = (phi + psi0) % (2 * np.pi)
-            ch[f"pitch_{n}"] = pitch
-            # root loads (force summation): what the blade exerts on the hub, unpitched root axes
-            F, M0 = self._outboard_load(k, pts, pos)            # moment about the origin
-            blade_sums.append((F, M0 - cross_rows(top_now, F)))
-            M = M0 - cross_rows(p0, F)
-            Ru = R_rotor @ R0
-            F, M = Ru.T @ F, Ru.T @ M
-            ch[f"bladeRootBending_Mx_{n}"] = M[1]      # in-plane (+ driving the rotor)
-            ch[f"bladeRootBending_My_{n}"] = -M[0]     # out-of-plane (+ bending downwind)
-            ch[f"bladeRootTorsion_Mz_{n}"] = M[2]
-            ch[f"bladeRootForce_Fx_{n}"], ch[f"bladeRootForce_Fy_{n}"], \
-                ch[f"bladeRootForce_Fz_{n}"] = F
-            d = Rr.T @ (pos[-1] - p0) - self._stations.point[-1]
-            for a, v in zip("xyz", d):
-                ch[f"tipDeflection_{a}_{n}"] = v
-            for s_arc, (Fs, Ms) in zip(self.section_arcs, self._sections(k, pts, Rr, pos)):
-                tag = f"{s_arc:g}m"
-                for a, v in zip("xyz", Fs):
-                    ch[f"sectionForce_F{a}_{n}_{tag}"] = v
-                for a, v in zip("xyz", Ms):
-                    ch[f"sectionMoment_M{a}_{n}_{tag}"] = v
-        if self.tower is not None:
-            tb = self.tower.body
-            tkin = tb.kinematics(mbs)
-            st = tb.states(mbs, kin=tkin)
-            self._top_reference_setup()
-            top = self._top_reference
-            disp = R @ (st.position[-1] - top)
-            rot = _small_rotation(st.rotation[-1] @ self._top_rotation_ref.T)
-            acc = R @ (tb.accelerations(mbs, -1, kin=tkin)[-1] if tb.model == "cms" else
-                       tb.accelerations(mbs)[-1])
-            for a, v, r_, ac in zip("xyz", disp, R @ rot, acc):
-                ch[f"towerTop_displacement_{a}"] = v
-                ch[f"towerTop_rotation_{a}"] = r_
-                ch[f"towerTopAcc_{a}"] = ac
-        # yaw bearing: loads of the RNA (rigid nacelle and rotor, blades) on the tower top
-        Fy = sum(b[0] for b in blade_sums)
-        My = sum(b[1] for b in blade_sums)
-        for node, m, c, J in self._rigid_parts:
-            f, mo = self._rigid_load(node, m, c, J, top_now)
-            Fy, My = Fy + f, My + mo
-        for a, v in zip("xyz", R @ My):
-            ch[f"yawBearing_M{a}"] = v
-        for a, v in zip("xyz", R @ Fy):
-            ch[f"yawBearing_F{a}"] = v
-        if self.tower is not None:
-            _arc, mass, pos, acc = self.tower.body.mass_points(mbs, kin=tkin)
-            f_in = mass[:, None] * (self.gravity - acc)
-            base = self.tower.body.root_position_ref
-            Fb = Fy + f_in.sum(0)
-            Mb = My + cross_rows(top_now - base, Fy) + cross_rows(pos - base, f_in).sum(0)
-            if self._tower_loads is not None:     # tower drag
-                tpos = self.tower.body.states(mbs, kin=tkin).position
-                f_ext = self._tower_loads @ self.R
-                Fb = Fb + f_ext.sum(0)
-                Mb = Mb + cross_rows(tpos - base, f_ext).sum(0)
-            for a, v in zip("xyz", R @ Mb):
-                ch[f"towerBottom_bendingMoment_M{a}"] = v
-            for a, v in zip("xyz", R @ Fb):
-                ch[f"towerBottom_force_F{a}"] = v
-        return ch
-
-    def _blade_channel_kinematics(self):
-        """Per blade: (lumped masses (arc, mass, position, acceleration), station positions
-        (load stations, sections, tip), root position, root rotation), simulation frame;
-        batched for cms blades."""
-        mbs = self.mbs
-        if self._batch is not None:
-            st, lump_p, lump_a, r, A = self._batch.channel_kinematics(mbs)
-            b0 = self.blades[0]
-            return [((b0.fe.arc, b0.lump_mass, lump_p[k], lump_a[k]), st[k], r[k], A[k])
-                    for k in range(len(self.blades))]
-        out = []
-        for body in self.blades:
-            kin = body.kinematics(mbs)
-            out.append((body.mass_points(mbs, kin=kin), body.states(mbs, kin=kin).position,
-                        *body.root_frame(mbs)))
-        return out
-
-    def _outboard_load(self, k, pts, positions, about=None, arc_min=None):
-        """Force and moment about ``about`` (default: the origin) exerted by blade k's lumped
-        masses (gravity minus inertia) and its applied loads at the station ``positions``,
-        simulation frame. With ``arc_min``, only what lies outboard of that arc."""
-        arc, mass, pos, acc = pts
-        n = self._n_load
-        f_in = mass[:, None] * (self.gravity - acc)
-        f_ext = self._blade_loads[k] @ self._load_back     # global -> sim, turned back
-        m_ext = self._blade_moments[k] @ self._load_back
-        p_ext = positions[:n]
-        if arc_min is not None:
-            # each lump stands for the strip between the midpoints to its neighbours: take the
-            # fraction of that strip outboard of the section
-            mid = 0.5 * (arc[1:] + arc[:-1])
-            lo = np.concatenate([[arc[0]], mid])
-            hi = np.concatenate([mid, [arc[-1]]])
-            frac = np.clip((hi - arc_min) / np.maximum(hi - lo, 1e-12), 0.0, 1.0)
-            f_in = f_in * frac[:, None]
-            sel_e = self.load_stations.arc > arc_min
-            f_ext, m_ext, p_ext = f_ext[sel_e], m_ext[sel_e], p_ext[sel_e]
-        F = f_in.sum(0) + f_ext.sum(0)
-        M = cross_rows(pos, f_in).sum(0) + cross_rows(p_ext, f_ext).sum(0) + m_ext.sum(0)
-        return F, (M if about is None else M - cross_rows(about, F))
-
-    def _rigid_load(self, node, m, c, J, about):
-        """Gravity minus inertia (d'Alembert) of a rigid part on ``node`` (CG ``c`` and inertia
-        ``J`` in node axes): force and moment about ``about``, simulation frame."""
-        A = self._out(node, "RotationMatrix").reshape(3, 3)
-        w = self._out(node, "AngularVelocity")
-        al = self._out(node, "AngularAcceleration")
-        arm = A @ c
-        a_cg = frames.point_acceleration(self._out(node, "Acceleration"), al, w, arm)
-        f = m * (self.gravity - a_cg)
-        Jg = A @ J @ A.T
-        mo = -(Jg @ al + cross_rows(w, Jg @ w))
-        return f, mo + cross_rows(self._out(node, "Position") + arm - about, f)
-
-    def _rotor_rotation(self):
-        return self._out(self.rotor_node, "RotationMatrix").reshape(3, 3)
-
-    def _sections(self, k, pts, Rr, positions):
-        """Sectional force and moment (exerted by the outboard part on the inboard part) at the
-        section stations by force summation, blade-root frame (pitched)."""
-        out = []
-        n = self._n_load
-        for j, s in enumerate(self.section_arcs):
-            F, M = self._outboard_load(k, pts, positions, positions[n + j], arc_min=s)
-            out.append((Rr.T @ F, Rr.T @ M))
-        return out
-
-    # ------------------------------------------------------------------ simulation
     def _before_run(self):
         self._top_reference_setup()
 
@@ -592,8 +432,3 @@ def _merge_stations(a, b):
 def _combine(parts) -> MassProperties:
     """Total of (mass, cg, inertia at own cg) parts."""
     return MassProperties.total(MassProperties(*p) for p in parts)
-
-
-def _small_rotation(R) -> np.ndarray:
-    """Rotation vector of a (small) rotation matrix."""
-    return 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])

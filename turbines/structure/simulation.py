@@ -40,6 +40,10 @@ class SimulationModel:
     step_size: float = 0.0
     #: the interval of the recorded channels [s] (a whole number of steps)
     output_dt: float = 0.0
+    #: further Exudyn simulation settings by dotted path, applied last by :meth:`settings`
+    #: (e.g. ``{"timeIntegration.newton.relativeTolerance": 1e-5}``; measured in
+    #: benchmarks/structure_options.py)
+    solver_options: dict | None = None
 
     def _init_records(self):
         self._records: list[dict] = []
@@ -63,7 +67,24 @@ class SimulationModel:
         s.solution.file.write = False
         s.show.computationTime = False
         s.show.statistics = False
+        for path, value in (self.solver_options or {}).items():
+            *parents, name = path.split(".")
+            target = s
+            for p in parents:
+                target = getattr(target, p)
+            if not hasattr(target, name):
+                raise ValueError(f"solver_options: Exudyn has no setting {path!r}")
+            setattr(target, name, value)
         return s
+
+    def _solver_statistics(self) -> dict:
+        """Steps, Newton iterations and Jacobian updates of the last solve (Exudyn's)."""
+        solver = self.mbs.sys.get("dynamicSolver")
+        if solver is None:
+            return {}
+        it = solver.it
+        return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+                "jacobians": int(it.newtonJacobiCount)}
 
     def _before_step(self, t: float, h: float) -> None:
         """Model-specific work at the start of each step (ramps, generator torque)."""
@@ -167,4 +188,5 @@ class SimulationModel:
         df.attrs["units"] = {**self.channel_units(df.columns), **self._extra_units}
         df.attrs["output_dt_s"] = self.output_dt
         df.attrs["status"] = self.status
+        df.attrs["solver"] = self._solver_statistics()
         return df

@@ -144,9 +144,11 @@ class CmsBody(Body):
         self._r = r_sh
         self.foreshortening = Foreshortening(fe, basis, stations.arc) if foreshortening else None
         self._frame_loads = _frame_loads(mbs, self.root_marker)
-        self._modal_loads = [mbs.AddLoad(eii.LoadCoordinate(markerNumber=mbs.AddMarker(
-            eii.MarkerNodeCoordinate(nodeNumber=self.modal_node, coordinate=j)), load=0.0))
-            for j in range(nm)]
+        # generalised forces on the modal coordinates: the force vector of a matrix-free
+        # ObjectGenericODE2 on the modal node (one parameter call per step, not one per mode)
+        self._modal_force = mbs.AddObject(eii.ObjectGenericODE2(
+            nodeNumbers=[self.modal_node], forceVector=[0.0] * nm,
+            visualization=eii.VObjectGenericODE2(show=False)))
 
     def root_frame(self, mbs):
         return (_output(mbs, self.node, "Position"),
@@ -249,8 +251,11 @@ class CmsBody(Body):
                              list((cross_rows(arm, force) + moment).sum(0)))
         gen = np.einsum("nim,ni->m", self._u, force @ A) + np.einsum("nim,ni->m", self._r,
                                                                      moment @ A)
-        for load, value in zip(self._modal_loads, gen):
-            mbs.SetLoadParameter(load, "load", float(value))
+        self.set_modal_force(mbs, gen)
+
+    def set_modal_force(self, mbs, gen) -> None:
+        """Generalised forces (nm,) on the modal coordinates (held until set again)."""
+        mbs.SetObjectParameter(self._modal_force, "forceVector", np.asarray(gen, float))
 
 
 class StationLayout(NamedTuple):

@@ -1,6 +1,7 @@
 """All cms blades of a rotor advanced in one stacked step (:class:`CmsBladeSet`)."""
 from __future__ import annotations
 
+import exudyn as exu
 import numpy as np
 
 from ...definition import frames
@@ -25,16 +26,36 @@ class CmsBladeSet:
         self._lump_local = lay.lump_pos
         self._lump_S = lay.lump_shapes.reshape(-1, nm)          # (3 k, nm)
         self._cache = None        # the stacked states of the step (set by states)
+        self._index = None        # ODE2 indices (set at the first read, after assembly)
 
     @property
     def has_states(self) -> bool:
         """States were evaluated this step (loads can then be applied in one batch)."""
         return self._cache is not None
 
+    def _indices(self, mbs):
+        """Global ODE2 indices of the blades' frame (B, 7) and modal (B, nm) coordinates and
+        the frames' reference coordinates (B, 7), looked up once after assembly."""
+        if self._index is None:
+            frame = np.array([mbs.systemData.GetNodeLTGODE2(b.node) for b in self.bodies])
+            modal = np.array([mbs.systemData.GetNodeLTGODE2(b.modal_node) for b in self.bodies])
+            ref = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Reference))
+            self._index = (frame, modal, ref[frame])
+        return self._index
+
     def _stacked(self, mbs, lead: float = 0.0):
-        """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) and moved
-        ``lead`` ahead in one batched step (one rotation conversion for all blades)."""
-        kin = Kinematics(*(np.array(x) for x in zip(*(b.kinematics(mbs) for b in self.bodies))))
+        """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) from one
+        read of the system's coordinates and moved ``lead`` ahead in one batched step (one
+        rotation conversion for all blades)."""
+        frame, modal, ref = self._indices(mbs)
+        sd = mbs.systemData
+        x = np.asarray(sd.GetODE2Coordinates())
+        xd = np.asarray(sd.GetODE2Coordinates_t())
+        xdd = np.asarray(sd.GetODE2Coordinates_tt())
+        c, cd, cdd = ref + x[frame], xd[frame], xdd[frame]
+        A, w, al = frames.euler_parameter_frames(c[:, 3:], cd[:, 3:], cdd[:, 3:])
+        kin = Kinematics(c[:, :3], A, cd[:, :3], w, cdd[:, :3], al, x[modal], xd[modal],
+                         xdd[modal])
         return advance_kinematics(kin, lead) if lead else kin
 
     def kinematics(self, mbs, lead: float = 0.0):
@@ -104,6 +125,5 @@ class CmsBladeSet:
         for k, b in enumerate(self.bodies):
             mbs.SetLoadParameter(b._frame_loads[0], "loadVector", total_f[k].tolist())
             mbs.SetLoadParameter(b._frame_loads[1], "loadVector", total_m[k].tolist())
-            for load, value in zip(b._modal_loads, gen[k]):
-                mbs.SetLoadParameter(load, "load", float(value))
+            b.set_modal_force(mbs, gen[k])
 

@@ -1,0 +1,114 @@
+"""The fast paths of the time step against the code they replace: the compiled BEM kernel
+against the numpy equations, the blades' frame kinematics from one read of the coordinate
+vectors against Exudyn's own node outputs, and the default time step by case kind."""
+import numpy as np
+import pytest
+
+from aero import kernels
+from aero.bem import BEMOptions, RotorGeometry
+from aero.coupling import UnsteadyBEM
+from loads.config import RunConfig, default_time_step, hawt_step_kind
+from turbines.definition.frames import rot_x
+
+
+def _rotor_inputs(rotor, azimuth, rpm=10.0, wind=11.0):
+    """Station positions, c2 frames and velocities of three rigid blades at ``azimuth`` [rad]
+    (shaft along x, blades in the y-z plane, 4 deg of twist-like rotation), and the wind."""
+    n = len(rotor.chord)
+    arc = np.linspace(3.0, rotor.tip_radius - 0.5, n)
+    pos, rot, vel = (np.zeros((3, n, 3)), np.zeros((3, n, 3, 3)), np.zeros((3, n, 3)))
+    w = np.array([rpm * np.pi / 30, 0.0, 0.0])
+    for b in range(3):
+        R = rot_x(azimuth + 2 * np.pi * b / 3)
+        pos[b] = (R @ np.array([[0.0, 0.0, s] for s in arc]).T).T + np.array([0.2, 0.0, 0.0])
+        twist = np.radians(np.linspace(12.0, -2.0, n))
+        for j in range(n):
+            c, s = np.cos(twist[j]), np.sin(twist[j])
+            # c2 frame: x_c along the chord (turned by the twist in the rotor plane), z_c span
+            rot[b, j] = R @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ \
+                np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]]).T @ \
+                np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+        vel[b] = np.cross(w, pos[b])
+    wind_v = np.zeros((3, n, 3))
+    wind_v[..., 0] = wind * (1 + 0.1 * np.sin(azimuth))     # changes from step to step
+    return pos, rot, vel, wind_v
+
+
+@pytest.mark.parametrize("inflow, options", [
+    ("oye", BEMOptions()),
+    ("quasi-steady", BEMOptions()),
+    ("oye", BEMOptions(tip_loss=False, hub_loss=False, drag_in_induction=False)),
+    ("oye", BEMOptions(wake_rotation=False, tangential_loss=False)),
+])
+def test_compiled_kernel_equals_the_numpy_code(iwt, inflow, options):
+    """Twenty steps of the time-domain BEM through the compiled kernel and through the numpy
+    code from the same inputs: forces, moments, induction states and the flow diagnostics
+    agree to 1e-10 of their scale (skipped, with the reason, where numba is not installed)."""
+    if not kernels.AVAILABLE:
+        pytest.skip("numba (the 'fast' extra) is not installed")
+    rotor = RotorGeometry.from_turbine(iwt)
+    runs = {}
+    for kernel in ("numpy", "numba"):
+        bem = UnsteadyBEM(rotor, inflow, options, kernel=kernel)
+        out = []
+        for k in range(20):
+            t = 0.04 * k
+            pos, rot, vel, wind = _rotor_inputs(rotor, 1.047 * t)
+            f, m = bem.loads(t, wind, pos, rot, vel, np.zeros(3), np.array([1.0, 0, 0]),
+                             11.0)
+            fl = bem.flow
+            out.append((f, m, bem.W.copy(), bem.W_int.copy(), fl.alpha, fl.a, fl.Np, fl.phi))
+        assert bem._use_kernel == (kernel == "numba")
+        runs[kernel] = out
+    for step_np, step_nb in zip(runs["numpy"], runs["numba"]):
+        for a, b in zip(step_np, step_nb):
+            assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    assert np.abs(runs["numpy"][-1][0]).max() > 1e3        # loaded: the check is not vacuous
+
+
+def test_kernel_refuses_options_it_does_not_cover(iwt):
+    rotor = RotorGeometry.from_turbine(iwt)
+    bem = UnsteadyBEM(rotor, "oye", BEMOptions(high_induction="glauert"))
+    assert not bem._use_kernel                        # runs the numpy code
+    if kernels.AVAILABLE:
+        with pytest.raises(ValueError, match="kernel='numba'"):
+            _ = UnsteadyBEM(rotor, "oye", BEMOptions(skewed_wake=True), kernel="numba").\
+                _use_kernel
+    with pytest.raises(ValueError, match="kernel"):
+        UnsteadyBEM(rotor, kernel="fortran")
+
+
+def test_blade_frames_from_the_coordinate_vectors_equal_exudyns_outputs():
+    """The cms blades' frame position, rotation, velocities and accelerations from one read of
+    the system coordinates (Euler parameters, omega = G ep_t, alpha = G ep_tt) against
+    Exudyn's node outputs of each blade, mid-run (turning, deformed, accelerating)."""
+    from loads.build import build
+    from loads.hawt import steady_wind
+    model, coupling = build(steady_wind(wind_speed=11.0, duration=1.0, h=0.04))
+    model.run(1.0, h=0.04, on_step=coupling)
+    batch = model._batch
+    fast = batch._stacked(model.mbs)
+    slow = [b.kinematics(model.mbs) for b in batch.bodies]
+    for i, name in enumerate(fast._fields):
+        ref = np.array([k[i] for k in slow])
+        assert np.abs(fast[i] - ref).max() <= 1e-10 * max(np.abs(ref).max(), 1e-3), name
+    assert np.abs(fast.angular_velocity).max() > 1.0          # turning at 10 rpm
+
+
+def test_default_step_by_case_kind(iwt):
+    """0.04 s in attached flow; 0.02 s for stall (above rated at fine pitch), a pitch series,
+    a parked rotor, beam blades and runs without aerodynamics (docs/aero-hawt.md)."""
+    def kind(**d):
+        return hawt_step_kind(RunConfig.from_dict({"aero": {"model": "bem"}, **d}), iwt)
+    rated = iwt.operation.rated_wind_m_s
+    assert kind() == "attached"
+    assert kind(wind={"speed_m_s": rated + 5}, drive={"pitch_deg": 15.0}) == "attached"
+    assert kind(wind={"speed_m_s": rated + 5}) == "fine"
+    assert kind(wind={"kind": "step", "speed_m_s": 8.0, "step_time_s": 5.0,
+                      "step_to_m_s": rated + 3}) == "fine"
+    assert kind(drive={"mode": "parked"}) == "fine"
+    assert kind(drive={"speed_rpm": 0.0}) == "fine"
+    assert kind(structure={"blade": {"model": "beam"}}) == "fine"
+    assert hawt_step_kind(RunConfig.from_dict({}), iwt) == "fine"          # no aerodynamics
+    cfg = RunConfig.from_dict({"aero": {"model": "bem"}})
+    assert default_time_step(cfg, "hawt", iwt) == 0.04
