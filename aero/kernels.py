@@ -14,25 +14,30 @@ to 1e-10.
 """
 from __future__ import annotations
 
+import importlib.util
 import math
 
 import numpy as np
 
-try:
-    import numba
-except ImportError:  # pragma: no cover - the optional extra is absent
-    numba = None
-
-#: the compiled kernel can run
-AVAILABLE = numba is not None
-
-
-def _jit(fn):
-    # IEEE semantics for 0/0 and x/0 (the numpy code relies on them), cached on disk
-    return numba.njit(cache=True, error_model="numpy")(fn) if AVAILABLE else fn
+#: the compiled kernel can run (numba is installed; it is imported at the first use, so that
+#: processes that never call a kernel do not pay for loading it)
+AVAILABLE = importlib.util.find_spec("numba") is not None
+#: the loop functions replaced by their compiled versions at the first use
+_LOOPS = ("_buhl", "_bem_step")
+_compiled = False
 
 
-@_jit
+def _compile() -> None:
+    """Compile the loop functions (numba, cached on disk; IEEE semantics for 0/0 and x/0, on
+    which the numpy code relies) and put them in place of the Python ones."""
+    global _compiled
+    if not _compiled:
+        import numba  # the optional 'fast' extra
+        for name in _LOOPS:
+            globals()[name] = numba.njit(cache=True, error_model="numpy")(globals()[name])
+        _compiled = True
+
+
 def _buhl(k, F):
     if k <= 2.0 / 3.0:
         return k / (1.0 + k)
@@ -46,7 +51,6 @@ def _buhl(k, F):
     return (g1 - root) / g3
 
 
-@_jit
 def _bem_step(wind, position, rotation, velocity, hub, axis, W, W_int, W_qs_old, polar, a0,
               da, chord, width, rho, blades, R, R_hub, flags, dt, relax_s, v0, oye,
               force, moment, flow):
@@ -171,6 +175,7 @@ def bem_step(wind, position, rotation, velocity, hub, axis, W, W_int, W_qs_old, 
     force = np.empty((*shape, 3))
     moment = np.empty((*shape, 3))
     flow = np.empty((*shape, 7))
+    _compile()
     _bem_step(np.ascontiguousarray(wind, float), np.ascontiguousarray(position, float),
               np.ascontiguousarray(rotation, float), np.ascontiguousarray(velocity, float),
               np.asarray(hub, float), np.asarray(axis, float), W, W_int, W_qs_old, polar,

@@ -9,6 +9,7 @@ from aero.bem import BEMOptions
 from aero.coupling import UnsteadyBEM
 from aero.tower import tower_drag
 from turbines.channels import Channel, ChannelSet
+from turbines.definition.frames import cross_rows
 from turbines.structure.bodies import BodyOptions
 from turbines.structure.hawt import TurbineModel
 
@@ -102,7 +103,7 @@ class AeroCoupling(Coupling):
             return {}
         f, p = self.forces, self.positions
         thrust = float((f @ self.axis).sum())
-        torque = float(((np.cross(p - self.hub, f) + self.moments) @ self.axis).sum())
+        torque = float(((cross_rows(p - self.hub, f) + self.moments) @ self.axis).sum())
         out = {"rotorThrust": thrust, "aeroTorque": torque,
                "aeroPower": torque * model.rotor_speed(),
                "hubWindSpeed": self.wind.hub_speed(self.time),
@@ -115,10 +116,12 @@ class AeroCoupling(Coupling):
                 f"{q}_{b}_{arc:.1f}m" for b in self.station_blades
                 for arc in model.load_stations.arc
                 for q in ("alpha", "axialInduction", "normalForce", "tangentialForce")]
+            self._station_units = [self.CHANNELS.unit(c) for c in self._station_names]
         rows = [b - 1 for b in self.station_blades]
         values = np.stack([fl.alpha[rows], fl.a[rows], fl.Np[rows], fl.Tp[rows]], -1)
-        out.update(zip(self._station_names, values.ravel().tolist()))
-        return self.CHANNELS.with_units(out)
+        out = self.CHANNELS.with_units(out)
+        out.update(zip(self._station_names, zip(values.ravel().tolist(), self._station_units)))
+        return out
 
 
 def steady_wind(turbine: str = "iwt-7.5-164", variant: str | None = None,

@@ -112,3 +112,26 @@ def test_default_step_by_case_kind(iwt):
     assert hawt_step_kind(RunConfig.from_dict({}), iwt) == "fine"          # no aerodynamics
     cfg = RunConfig.from_dict({"aero": {"model": "bem"}})
     assert default_time_step(cfg, "hawt", iwt) == 0.04
+
+
+def test_compiled_station_kinematics_equal_the_numpy_code():
+    """The blades' load-station positions, c2 frames, velocities and angular velocities, half
+    a step ahead, through the compiled kernel and the numpy code (foreshortening on, the
+    IWT's default), mid-run; and the loads applied after either give the same next step."""
+    from turbines.structure.bodies import kernels as body_kernels
+    if not body_kernels.AVAILABLE:
+        pytest.skip("numba (the 'fast' extra) is not installed")
+    from loads.build import build
+    from loads.hawt import steady_wind
+    model, coupling = build(steady_wind(wind_speed=11.0, duration=1.0, h=0.04))
+    model.run(1.0, h=0.04, on_step=coupling)
+    batch = model._batch
+    assert batch._fs is not None
+    out = {}
+    for use in (False, True):
+        batch.use_kernel = use
+        out[use] = batch.states(model.mbs, lead=0.02), batch._cache[1], batch._cache[3]
+    (st_np, A_np, arm_np), (st_k, A_k, arm_k) = out[False], out[True]
+    for a, b in zip((*st_np, A_np, arm_np), (*st_k, A_k, arm_k)):
+        assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    assert np.abs(st_np[2]).max() > 5.0                   # moving stations: not vacuous

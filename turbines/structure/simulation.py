@@ -177,9 +177,10 @@ class SimulationModel:
     def _record(self, extra, time=None):
         ch = self.channels(time)
         if extra is not None:
-            for k, (v, unit) in extra(self).items():
-                ch[k] = v
-                self._extra_units[k] = unit
+            values = extra(self)
+            if values.keys() != self._extra_units.keys():    # units once per set of columns
+                self._extra_units.update((k, unit) for k, (_, unit) in values.items())
+            ch.update((k, v) for k, (v, _) in values.items())
         return ch
 
     def results(self) -> pd.DataFrame:

@@ -6,6 +6,7 @@ import numpy as np
 
 from ...definition import frames
 from ...definition.frames import cross_rows
+from . import kernels
 from .cms import Kinematics, advance_kinematics
 
 
@@ -26,6 +27,12 @@ class CmsBladeSet:
         self._lump_local = lay.lump_pos
         self._lump_S = lay.lump_shapes.reshape(-1, nm)          # (3 k, nm)
         self._cache = None        # the stacked states of the step (set by states)
+        # the compiled station kernel (numba, optional): contiguous copies of what it reads
+        self.use_kernel = kernels.AVAILABLE
+        self._k_args = tuple(np.ascontiguousarray(a, float) for a in (
+            self.point, self._U, self._Rs, self.frames,
+            self._fs._H if self._fs is not None else np.zeros((0, nm * nm)),
+            self._fs._Wt if self._fs is not None else np.zeros((3 * n, 0))))
         self._index = None        # ODE2 indices (set at the first read, after assembly)
 
     @property
@@ -88,10 +95,27 @@ class CmsBladeSet:
         acc = frames.point_acceleration(a0[:, None], al[:, None], w[:, None], arm, rel_v, rel_a)
         return stations, r[:, None] + arm, acc, r, A
 
+    def _kernel_states(self, mbs, lead):
+        """:meth:`states` through :func:`turbines.structure.bodies.kernels.stations`."""
+        frame, modal, ref = self._indices(mbs)
+        sd = mbs.systemData
+        x = np.asarray(sd.GetODE2Coordinates())
+        xd = np.asarray(sd.GetODE2Coordinates_t())
+        xdd = np.asarray(sd.GetODE2Coordinates_tt())
+        point, U, Rs, fr, H, Wt = self._k_args
+        pos, rot, vel, angvel, A, arm = kernels.stations(
+            ref + x[frame], xd[frame], xdd[frame], x[modal], xd[modal], xdd[modal], lead,
+            point, U, Rs, fr, self._identity_frames, H, Wt, self._fs is not None)
+        self._cache = (None, A, None, arm)
+        return pos, rot, vel, angvel
+
     def states(self, mbs, velocities: bool = True, lead: float = 0.0):
         """(position, rotation, velocity, angular_velocity) arrays (B, n, ...), global, now or
         ``lead`` [s] ahead (see :meth:`Body.states`); the velocities are None unless
         ``velocities`` (tabulated loads need positions and frames only)."""
+        if self.use_kernel:
+            pos, rot, vel, angvel = self._kernel_states(mbs, lead)
+            return (pos, rot, vel, angvel) if velocities else (pos, rot, None, None)
         r, A, v, w, q, qd = self.kinematics(mbs, lead)
         B, n = len(q), len(self.point)
         local, dv = self._local(q, qd if velocities else None)       # body axes

@@ -1,0 +1,183 @@
+"""Compiled station kinematics of stacked ``cms`` blades
+(:meth:`~turbines.structure.bodies.cms_set.CmsBladeSet.states`).
+
+One call per step takes the blades' floating-frame coordinates (Euler parameters and their
+derivatives, as Exudyn integrates them) and modal coordinates, moves them ``lead`` ahead
+(second-order Taylor step, :func:`turbines.definition.frames.advance_frame`) and returns the
+load stations' positions, c2 frames, velocities and angular velocities: the same equations as
+the numpy code of :class:`~turbines.structure.bodies.cms_set.CmsBladeSet` (which stays the
+reference and the fallback), in one loop without temporary arrays.
+
+numba is an optional extra (``pip install flexrotor[fast]``); without it :data:`AVAILABLE` is
+False. tests/test_speed_paths.py checks the kernel against the numpy code.
+"""
+from __future__ import annotations
+
+import importlib.util
+import math
+
+import numpy as np
+
+#: the compiled kernel can run (numba is installed; it is imported at the first use, so that
+#: processes that never call a kernel do not pay for loading it)
+AVAILABLE = importlib.util.find_spec("numba") is not None
+#: the loop functions replaced by their compiled versions at the first use
+_LOOPS = ("_rodrigues", "_stations")
+_compiled = False
+
+
+def _compile() -> None:
+    """Compile the loop functions (numba, cached on disk; IEEE semantics for 0/0 and x/0, on
+    which the numpy code relies) and put them in place of the Python ones."""
+    global _compiled
+    if not _compiled:
+        import numba  # the optional 'fast' extra
+        for name in _LOOPS:
+            globals()[name] = numba.njit(cache=True, error_model="numpy")(globals()[name])
+        _compiled = True
+
+
+def _rodrigues(t0, t1, t2, out):
+    """Rotation matrix of the rotation vector (t0, t1, t2) [rad] into out (3, 3)."""
+    a2 = t0 * t0 + t1 * t1 + t2 * t2
+    if a2 < 1e-12:                                  # series: sin a / a, (1 - cos a) / a^2
+        s = 1.0 - a2 / 6.0
+        c = 0.5 - a2 / 24.0
+    else:
+        a = math.sqrt(a2)
+        s = math.sin(a) / a
+        c = (1.0 - math.cos(a)) / a2
+    out[0, 0] = 1.0 - c * (t1 * t1 + t2 * t2)
+    out[1, 1] = 1.0 - c * (t0 * t0 + t2 * t2)
+    out[2, 2] = 1.0 - c * (t0 * t0 + t1 * t1)
+    out[0, 1] = c * t0 * t1 - s * t2
+    out[1, 0] = c * t0 * t1 + s * t2
+    out[0, 2] = c * t0 * t2 + s * t1
+    out[2, 0] = c * t0 * t2 - s * t1
+    out[1, 2] = c * t1 * t2 - s * t0
+    out[2, 1] = c * t1 * t2 + s * t0
+
+
+def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H, Wt,
+              has_fs, pos, rot, vel, angvel, A_out, arm_out):
+    """Stations of B blades (see the module docstring). c, cd, cdd (B, 7): frame coordinates
+    (position, Euler parameters) and derivatives; q0, qd0, qdd0 (B, nm); point (n, 3);
+    U, Rs (3 n, nm); frames (n, 3, 3); H (E, nm^2), Wt (3 n, E) the foreshortening (has_fs).
+    Fills pos, rot, vel, angvel (B, n, ...), A_out (B, 3, 3) and arm_out (B, n, 3)."""
+    nb, nm = q0.shape[0], q0.shape[1]
+    n = point.shape[0]
+    ne = H.shape[0]
+    A = np.empty((3, 3))
+    T = np.empty((3, 3))
+    Ra = np.empty((3, 3))
+    G = np.empty((3, 4))
+    q = np.empty(nm)
+    qd = np.empty(nm)
+    ce = np.empty(ne)
+    cde = np.empty(ne)
+    for b in range(nb):
+        e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
+        A[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
+        A[0, 1] = 2 * (e1 * e2 - e0 * e3)
+        A[0, 2] = 2 * (e1 * e3 + e0 * e2)
+        A[1, 0] = 2 * (e1 * e2 + e0 * e3)
+        A[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
+        A[1, 2] = 2 * (e2 * e3 - e0 * e1)
+        A[2, 0] = 2 * (e1 * e3 - e0 * e2)
+        A[2, 1] = 2 * (e2 * e3 + e0 * e1)
+        A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+        G[0, 0], G[0, 1], G[0, 2], G[0, 3] = -2 * e1, 2 * e0, -2 * e3, 2 * e2
+        G[1, 0], G[1, 1], G[1, 2], G[1, 3] = -2 * e2, 2 * e3, 2 * e0, -2 * e1
+        G[2, 0], G[2, 1], G[2, 2], G[2, 3] = -2 * e3, -2 * e2, 2 * e1, 2 * e0
+        w = np.zeros(3)
+        al = np.zeros(3)
+        for i in range(3):
+            for k in range(4):
+                w[i] += G[i, k] * cd[b, 3 + k]
+                al[i] += G[i, k] * cdd[b, 3 + k]
+        r = np.empty(3)
+        v = np.empty(3)
+        for i in range(3):
+            r[i] = c[b, i] + cd[b, i] * lead + 0.5 * cdd[b, i] * lead * lead
+            v[i] = cd[b, i] + cdd[b, i] * lead
+        _rodrigues(w[0] * lead + 0.5 * al[0] * lead * lead,
+                   w[1] * lead + 0.5 * al[1] * lead * lead,
+                   w[2] * lead + 0.5 * al[2] * lead * lead, T)
+        for i in range(3):
+            for k in range(3):
+                A_out[b, i, k] = T[i, 0] * A[0, k] + T[i, 1] * A[1, k] + T[i, 2] * A[2, k]
+            w[i] += al[i] * lead
+        for m in range(nm):
+            q[m] = q0[b, m] + lead * qd0[b, m] + 0.5 * lead * lead * qdd0[b, m]
+            qd[m] = qd0[b, m] + lead * qdd0[b, m]
+        if has_fs:                 # element shortenings q^T H_e q and their rates 2 q^T H_e qd
+            for e in range(ne):
+                s1 = 0.0
+                s2 = 0.0
+                for m1 in range(nm):
+                    for m2 in range(nm):
+                        h = H[e, m1 * nm + m2]
+                        s1 += h * q[m1] * q[m2]
+                        s2 += h * q[m1] * qd[m2]
+                ce[e] = s1
+                cde[e] = 2.0 * s2
+        for s in range(n):
+            loc = np.empty(3)
+            relv = np.empty(3)
+            th = np.empty(3)
+            thd = np.empty(3)
+            for k in range(3):
+                row = 3 * s + k
+                x = point[s, k]
+                y = 0.0
+                t = 0.0
+                td = 0.0
+                for m in range(nm):
+                    x += U[row, m] * q[m]
+                    y += U[row, m] * qd[m]
+                    t += Rs[row, m] * q[m]
+                    td += Rs[row, m] * qd[m]
+                if has_fs:
+                    for e in range(ne):
+                        x += Wt[k * n + s, e] * ce[e]
+                        y += Wt[k * n + s, e] * cde[e]
+                loc[k], relv[k], th[k], thd[k] = x, y, t, td
+            _rodrigues(th[0], th[1], th[2], Ra)
+            for i in range(3):
+                ai = A_out[b, i, 0] * loc[0] + A_out[b, i, 1] * loc[1] + A_out[b, i, 2] * loc[2]
+                arm_out[b, s, i] = ai
+                pos[b, s, i] = r[i] + ai
+            a0, a1, a2 = arm_out[b, s, 0], arm_out[b, s, 1], arm_out[b, s, 2]
+            cx = (w[1] * a2 - w[2] * a1, w[2] * a0 - w[0] * a2, w[0] * a1 - w[1] * a0)
+            for i in range(3):
+                vi = 0.0
+                wi = 0.0
+                for k in range(3):
+                    vi += A_out[b, i, k] * relv[k]
+                    wi += A_out[b, i, k] * thd[k]
+                vel[b, s, i] = v[i] + cx[i] + vi
+                angvel[b, s, i] = w[i] + wi
+            for i in range(3):          # A R(theta) frames[s]
+                for k in range(3):
+                    acc = 0.0
+                    for j in range(3):
+                        ar = (A_out[b, i, 0] * Ra[0, j] + A_out[b, i, 1] * Ra[1, j]
+                              + A_out[b, i, 2] * Ra[2, j])
+                        acc += ar * (frames[s, j, k] if not identity else (1.0 if j == k
+                                                                           else 0.0))
+                    rot[b, s, i, k] = acc
+
+
+def stations(c, cd, cdd, q, qd, qdd, lead, point, U, Rs, frames, identity, H, Wt, has_fs):
+    """:func:`_stations` with its output arrays allocated: (pos, rot, vel, angvel, A, arm)."""
+    nb, n = q.shape[0], point.shape[0]
+    pos = np.empty((nb, n, 3))
+    rot = np.empty((nb, n, 3, 3))
+    vel = np.empty((nb, n, 3))
+    angvel = np.empty((nb, n, 3))
+    A = np.empty((nb, 3, 3))
+    arm = np.empty((nb, n, 3))
+    _compile()
+    _stations(c, cd, cdd, q, qd, qdd, float(lead), point, U, Rs, frames, bool(identity), H, Wt,
+              bool(has_fs), pos, rot, vel, angvel, A, arm)
+    return pos, rot, vel, angvel, A, arm
