@@ -7,9 +7,12 @@ time step (best of ``repeats`` runs; throughput on a shared machine drifts 20-30
 Part 2 (``--accuracy``) runs the whole D2.6 procedure with cms blades at h = 0.04, 0.02 and
 0.01 s and prints the extracted torque against the finest step.
 
-Run: python benchmarks/xrotor_speed.py [--accuracy] [--repeats N]. Prints tables; not a test.
+Run: python benchmarks/xrotor_speed.py [--accuracy] [--repeats N] [--models cms,rigid]
+[--json]. Prints tables (JSON: {"rows": [{"blade", "h", "threads", "coupled_sim_per_wall",
+"structure_sim_per_wall", "python_ms_per_step"}]}); not a test.
 """
 import argparse
+import json
 import time
 
 from aero.tables import streamtube_tables
@@ -40,18 +43,46 @@ def timed(defn, tables, model, h, threads, repeats):
     return best, per_step
 
 
-def speed(repeats):
+ROWS = (("cms", 0.04, 1), ("cms", 0.02, 1), ("cms", 0.02, 2), ("rigid", 0.02, 1),
+        ("beam", 0.02, 2))
+
+
+def structure_only(defn, model, h, threads, repeats):
+    """The same run without loads (Exudyn's step and the channels): sim s per wall s."""
+    best = None
+    for _ in range(repeats):
+        m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model), threads=threads))
+        t0 = time.perf_counter()
+        m.run(DURATION, h=h, output_dt=0.1)
+        wall = time.perf_counter() - t0
+        best = wall if best is None else min(best, wall)
+    return DURATION / best
+
+
+def speed(repeats, models=("cms", "rigid", "beam")):
     defn = load_turbine("xrotor")
     tables = streamtube_tables(defn, [12.5], 0.83)
+    rows = []
+    for model, h, threads in ROWS:
+        if model not in models:
+            continue
+        wall, py = timed(defn, tables, model, h, threads, repeats if model != "beam" else 1)
+        rows.append({"blade": model, "h": h, "threads": threads, "output_hz": 10.0,
+                     "coupled_sim_per_wall": DURATION / wall, "python_ms_per_step": 1e3 * py,
+                     "structure_sim_per_wall": structure_only(defn, model, h, threads, repeats)
+                     if model != "beam" else None})
+    return rows
+
+
+def print_speed(rows, repeats):
     print(f"X-Rotor, tabulated loads (deformed frames), 12.5 m/s, 0.83 rad/s imposed, gravity, "
           f"{DURATION:g} s, channels at 10 Hz, best of {repeats}")
-    print(f"{'blades':8s} {'h [s]':>6s} {'threads':>7s} {'wall [s]':>9s} {'sim s / wall s':>15s} "
-          f"{'Python per step [ms]':>21s}")
-    for model, h, threads in (("cms", 0.04, 1), ("cms", 0.02, 1), ("cms", 0.02, 2),
-                              ("rigid", 0.02, 1), ("beam", 0.02, 2)):
-        wall, py = timed(defn, tables, model, h, threads, repeats if model != "beam" else 1)
-        print(f"{model:8s} {h:6.2f} {threads:7d} {wall:9.1f} {DURATION / wall:15.1f} "
-              f"{1e3 * py:21.2f}")
+    print(f"{'blades':8s} {'h [s]':>6s} {'threads':>7s} {'sim s / wall s':>15s} "
+          f"{'structure only':>15s} {'Python per step [ms]':>21s}")
+    for r in rows:
+        so = r["structure_sim_per_wall"]
+        print(f"{r['blade']:8s} {r['h']:6.2f} {r['threads']:7d} {r['coupled_sim_per_wall']:15.1f} "
+              f"{'' if so is None else f'{so:.1f}':>15s} {r['python_ms_per_step']:21.2f}")
 
 
 def accuracy():
@@ -74,7 +105,13 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--accuracy", action="store_true")
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--models", default="cms,rigid,beam", help="blade models, comma-separated")
+    ap.add_argument("--json", action="store_true", help="print JSON (speed rows only)")
     a = ap.parse_args()
-    speed(a.repeats)
+    rows = speed(a.repeats, tuple(a.models.split(",")))
+    if a.json:
+        print(json.dumps({"duration_s": DURATION, "repeats": a.repeats, "rows": rows}, indent=1))
+    else:
+        print_speed(rows, a.repeats)
     if a.accuracy:
         accuracy()

@@ -135,3 +135,16 @@ def test_compiled_station_kinematics_equal_the_numpy_code():
     for a, b in zip((*st_np, A_np, arm_np), (*st_k, A_k, arm_k)):
         assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
     assert np.abs(st_np[2]).max() > 5.0                   # moving stations: not vacuous
+    # the generalised forces of station loads: frame resultants and modal forces
+    rng = np.random.default_rng(1)
+    f, m = rng.normal(size=(2, *st_np[0].shape)) * 1e4
+    applied = {}
+    for use in (False, True):
+        batch.use_kernel = use
+        batch.apply_loads(model.mbs, f, m)
+        applied[use] = [np.array(model.mbs.GetLoadParameter(ld, "loadVector"))
+                        for b in batch.bodies for ld in b._frame_loads] + \
+            [np.array(model.mbs.GetObjectParameter(b._modal_force, "forceVector"))
+             for b in batch.bodies]
+    for a, b in zip(applied[False], applied[True]):
+        assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)

@@ -33,6 +33,10 @@ class CmsBladeSet:
             self.point, self._U, self._Rs, self.frames,
             self._fs._H if self._fs is not None else np.zeros((0, nm * nm)),
             self._fs._Wt if self._fs is not None else np.zeros((3 * n, 0))))
+        Wt = self._k_args[5]
+        nz = (Wt.reshape(3, n, -1) != 0).any(0)                    # (n, E)
+        self._fs_end = np.array([1 + np.flatnonzero(row).max() if row.any() else 0
+                                 for row in nz], dtype=np.int64)
         self._index = None        # ODE2 indices (set at the first read, after assembly)
 
     @property
@@ -105,7 +109,7 @@ class CmsBladeSet:
         point, U, Rs, fr, H, Wt = self._k_args
         pos, rot, vel, angvel, A, arm = kernels.stations(
             ref + x[frame], xd[frame], xdd[frame], x[modal], xd[modal], xdd[modal], lead,
-            point, U, Rs, fr, self._identity_frames, H, Wt, self._fs is not None)
+            point, U, Rs, fr, self._identity_frames, H, Wt, self._fs_end, self._fs is not None)
         self._cache = (None, A, None, arm)
         return pos, rot, vel, angvel
 
@@ -140,12 +144,16 @@ class CmsBladeSet:
         """force, moment (B, n, 3) global at the stations as the last :meth:`states` gave them
         (same lead)."""
         _r, A, _q, arm = self._cache
-        B, n = force.shape[:2]
-        F = (force @ A).reshape(B, 3 * n)                           # body axes
-        M = (moment @ A).reshape(B, 3 * n)
-        gen = F @ self._U + M @ self._Rs
-        total_f = force.sum(1)
-        total_m = (cross_rows(arm, force) + moment).sum(1)
+        if self.use_kernel:
+            total_f, total_m, gen = kernels.loads(force, moment, A, arm, self._k_args[1],
+                                                  self._k_args[2])
+        else:
+            B, n = force.shape[:2]
+            F = (force @ A).reshape(B, 3 * n)                       # body axes
+            M = (moment @ A).reshape(B, 3 * n)
+            gen = F @ self._U + M @ self._Rs
+            total_f = force.sum(1)
+            total_m = (cross_rows(arm, force) + moment).sum(1)
         for k, b in enumerate(self.bodies):
             mbs.SetLoadParameter(b._frame_loads[0], "loadVector", total_f[k].tolist())
             mbs.SetLoadParameter(b._frame_loads[1], "loadVector", total_m[k].tolist())

@@ -22,7 +22,7 @@ import numpy as np
 #: processes that never call a kernel do not pay for loading it)
 AVAILABLE = importlib.util.find_spec("numba") is not None
 #: the loop functions replaced by their compiled versions at the first use
-_LOOPS = ("_rodrigues", "_stations")
+_LOOPS = ("_rodrigues", "_stations", "_loads")
 _compiled = False
 
 
@@ -59,10 +59,12 @@ def _rodrigues(t0, t1, t2, out):
 
 
 def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H, Wt,
-              has_fs, pos, rot, vel, angvel, A_out, arm_out):
+              fs_end, has_fs, pos, rot, vel, angvel, A_out, arm_out):
     """Stations of B blades (see the module docstring). c, cd, cdd (B, 7): frame coordinates
     (position, Euler parameters) and derivatives; q0, qd0, qdd0 (B, nm); point (n, 3);
-    U, Rs (3 n, nm); frames (n, 3, 3); H (E, nm^2), Wt (3 n, E) the foreshortening (has_fs).
+    U, Rs (3 n, nm); frames (n, 3, 3); H (E, nm^2), Wt (3 n, E) the foreshortening (has_fs),
+    fs_end (n,) the number of leading columns of station s's rows of Wt that hold its
+    non-zeros (the elements inboard of it).
     Fills pos, rot, vel, angvel (B, n, ...), A_out (B, 3, 3) and arm_out (B, n, 3)."""
     nb, nm = q0.shape[0], q0.shape[1]
     n = point.shape[0]
@@ -138,7 +140,7 @@ def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H
                     t += Rs[row, m] * q[m]
                     td += Rs[row, m] * qd[m]
                 if has_fs:
-                    for e in range(ne):
+                    for e in range(fs_end[s]):     # the elements inboard of the station
                         x += Wt[k * n + s, e] * ce[e]
                         y += Wt[k * n + s, e] * cde[e]
                 loc[k], relv[k], th[k], thd[k] = x, y, t, td
@@ -168,7 +170,8 @@ def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H
                     rot[b, s, i, k] = acc
 
 
-def stations(c, cd, cdd, q, qd, qdd, lead, point, U, Rs, frames, identity, H, Wt, has_fs):
+def stations(c, cd, cdd, q, qd, qdd, lead, point, U, Rs, frames, identity, H, Wt, fs_end,
+             has_fs):
     """:func:`_stations` with its output arrays allocated: (pos, rot, vel, angvel, A, arm)."""
     nb, n = q.shape[0], point.shape[0]
     pos = np.empty((nb, n, 3))
@@ -179,5 +182,45 @@ def stations(c, cd, cdd, q, qd, qdd, lead, point, U, Rs, frames, identity, H, Wt
     arm = np.empty((nb, n, 3))
     _compile()
     _stations(c, cd, cdd, q, qd, qdd, float(lead), point, U, Rs, frames, bool(identity), H, Wt,
-              bool(has_fs), pos, rot, vel, angvel, A, arm)
+              fs_end, bool(has_fs), pos, rot, vel, angvel, A, arm)
     return pos, rot, vel, angvel, A, arm
+
+
+def _loads(force, moment, A, arm, U, Rs, total_f, total_m, gen):
+    """Resultant force, moment about the frame origin (global) and generalised modal forces of
+    station forces and moments (B, n, 3), global: gen = U^T A^T f + Rs^T A^T m per station."""
+    nb, n, nm = force.shape[0], force.shape[1], U.shape[1]
+    for b in range(nb):
+        for i in range(3):
+            total_f[b, i] = 0.0
+            total_m[b, i] = 0.0
+        for m in range(nm):
+            gen[b, m] = 0.0
+        for s in range(n):
+            f0, f1, f2 = force[b, s, 0], force[b, s, 1], force[b, s, 2]
+            m0, m1, m2 = moment[b, s, 0], moment[b, s, 1], moment[b, s, 2]
+            a0, a1, a2 = arm[b, s, 0], arm[b, s, 1], arm[b, s, 2]
+            total_f[b, 0] += f0
+            total_f[b, 1] += f1
+            total_f[b, 2] += f2
+            total_m[b, 0] += a1 * f2 - a2 * f1 + m0
+            total_m[b, 1] += a2 * f0 - a0 * f2 + m1
+            total_m[b, 2] += a0 * f1 - a1 * f0 + m2
+            for k in range(3):           # body axes: (A^T f)_k, (A^T m)_k
+                fk = A[b, 0, k] * f0 + A[b, 1, k] * f1 + A[b, 2, k] * f2
+                mk = A[b, 0, k] * m0 + A[b, 1, k] * m1 + A[b, 2, k] * m2
+                row = 3 * s + k
+                for m in range(nm):
+                    gen[b, m] += U[row, m] * fk + Rs[row, m] * mk
+
+
+def loads(force, moment, A, arm, U, Rs):
+    """:func:`_loads` with its outputs allocated: (total_f (B, 3), total_m (B, 3), gen (B, nm))."""
+    _compile()
+    nb = force.shape[0]
+    total_f = np.empty((nb, 3))
+    total_m = np.empty((nb, 3))
+    gen = np.empty((nb, U.shape[1]))
+    _loads(np.ascontiguousarray(force, float), np.ascontiguousarray(moment, float), A, arm, U,
+           Rs, total_f, total_m, gen)
+    return total_f, total_m, gen
