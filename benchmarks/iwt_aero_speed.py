@@ -5,7 +5,8 @@ Rows: blade model, time step, output rate. The first row is the default of this 
 (``loads.config.default_time_step``: 0.04 s in attached flow, docs/aero-hawt.md), the second
 the former default 0.02 s. Each row is the best of ``--repeats`` runs of the coupled model and
 of the same model without aerodynamics ("structure only": Exudyn's step and the model's own
-channels); their ratio is the cost of the coupling and its channels. The last columns are
+channels), run in interleaved pairs; the ratio (median over the pairs) is the cost of the
+coupling and its channels. The last columns are
 the mean power and the flap root-moment standard deviation after 20 s, and their change
 against the 0.02 s row, to show that the rows compute the same thing.
 
@@ -16,6 +17,8 @@ JSON: {"rows": [{"blade", "h", "output_hz", "coupled_sim_per_wall",
 import argparse
 import json
 import time
+
+import numpy as np
 
 from loads.build import build
 from loads.config import default_time_step
@@ -44,13 +47,17 @@ def measure(duration=60.0, repeats=3):
                                                                         2 * h_default)]
     rows, ref = [], None
     for blade, h, out_dt in rows_in:
-        base = min(run(blade, h, out_dt, duration, aero=False)[0] for _ in range(repeats))
-        wall, df = min((run(blade, h, out_dt, duration) for _ in range(repeats)),
-                       key=lambda r: r[0])
+        # interleaved pairs (structure, then coupled): the machine's speed drifts between
+        # runs, a pair sees about the same machine; the ratio is the median of the pairs
+        pairs = [(run(blade, h, out_dt, duration, aero=False)[0],
+                  run(blade, h, out_dt, duration)) for _ in range(repeats)]
+        base = min(p[0] for p in pairs)
+        wall, df = min((p[1] for p in pairs), key=lambda r: r[0])
+        ratio = float(np.median([p[1][0] / p[0] for p in pairs]))
         d = df[df.time >= min(20.0, duration / 2)]
         row = {"blade": blade, "h": h, "output_hz": 1 / out_dt,
                "coupled_sim_per_wall": duration / wall,
-               "structure_sim_per_wall": duration / base, "ratio": wall / base,
+               "structure_sim_per_wall": duration / base, "ratio": ratio,
                "mean_power_W": float(d.aeroPower.mean()),
                "flap_std_Nm": float(d.bladeRootBending_My_1.std()),
                "status": df.attrs["status"]}
