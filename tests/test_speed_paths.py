@@ -148,3 +148,35 @@ def test_compiled_station_kinematics_equal_the_numpy_code():
              for b in batch.bodies]
     for a, b in zip(applied[False], applied[True]):
         assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+
+
+@pytest.mark.parametrize("use_kernel", [False, True])
+def test_batched_rigid_blades_equal_the_bodies_own_states(use_kernel):
+    """Rigid blades stacked like cms blades without modes (RigidBladeSet): station states half
+    a step ahead and the applied root force and moment equal each body's own (numpy and,
+    where installed, the compiled kernel)."""
+    from turbines.structure.bodies import kernels as body_kernels
+    if use_kernel and not body_kernels.AVAILABLE:
+        pytest.skip("numba (the 'fast' extra) is not installed")
+    from loads.build import build
+    from loads.hawt import steady_wind
+    from turbines.structure.bodies import BodyOptions
+    model, coupling = build(steady_wind(wind_speed=11.0, duration=1.0, h=0.04,
+                                        blade=BodyOptions(model="rigid")))
+    model.run(0.6, h=0.04, on_step=coupling)
+    batch = model._state_set
+    batch.use_kernel = use_kernel
+    p, rot, v, w = batch.states(model.mbs, lead=0.02)
+    for k, body in enumerate(batch.bodies):
+        st = body.states(model.mbs, lead=0.02)
+        for a, b in zip((st.position, st.rotation, st.velocity, st.angular_velocity),
+                        (p[k], rot[k], v[k], w[k])):
+            assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    f = np.random.default_rng(2).normal(size=p.shape) * 1e4
+    batch.apply_loads(model.mbs, f, np.zeros_like(f))
+    for k, body in enumerate(batch.bodies):
+        total = [np.array(model.mbs.GetLoadParameter(ld, "loadVector")) for ld in body._loads]
+        body.apply_loads(model.mbs, f[k], np.zeros_like(f[k]), lead=0.02)
+        own = [np.array(model.mbs.GetLoadParameter(ld, "loadVector")) for ld in body._loads]
+        for a, b in zip(own, total):
+            assert np.abs(a - b).max() <= 1e-9 * max(np.abs(a).max(), 1.0)

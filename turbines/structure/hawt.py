@@ -31,6 +31,8 @@ from .bodies import (
     BodyOptions,
     CmsBladeSet,
     CmsBody,
+    RigidBladeSet,
+    RigidBody,
     States,
     Stations,
     add_blade,
@@ -242,6 +244,9 @@ class TurbineModel(HawtChannels, SimulationModel):
             self._root0.append((psi, R0))
         self._batch = CmsBladeSet(self.blades) if all(isinstance(b, CmsBody)
                                                       for b in self.blades) else None
+        # batched station states and loads: cms blades (also their channels), or rigid ones
+        self._state_set = self._batch or (RigidBladeSet(self.blades) if all(
+            isinstance(b, RigidBody) for b in self.blades) else None)
         self.threads = options.threads
         self._init_records()
         self._blade_loads = [np.zeros((self._n_load, 3)) for _ in self.blades]
@@ -288,8 +293,8 @@ class TurbineModel(HawtChannels, SimulationModel):
     def blade_state_arrays(self, lead: float = 0.0) -> States:
         """:meth:`blade_states` as one :class:`States` of arrays (blades, stations, ...)."""
         n = self._n_load
-        if self._batch is not None:
-            p, rot, v, w = self._batch.states(self.mbs, lead=lead)
+        if self._state_set is not None:
+            p, rot, v, w = self._state_set.states(self.mbs, lead=lead)
             p, rot, v, w = p[:, :n], rot[:, :n], v[:, :n], w[:, :n]
         else:
             sts = [b.states(self.mbs, lead=lead) for b in self.blades]
@@ -303,13 +308,13 @@ class TurbineModel(HawtChannels, SimulationModel):
         """Set forces (n,3) [N] and moments (n,3) [N m] at each blade's load stations, global,
         acting at the stations of :meth:`blade_states` with the same ``lead`` [s]."""
         self._load_lead = float(lead)
-        if self._batch is not None and self._batch.has_states:
+        if self._state_set is not None and self._state_set.has_states:
             f = np.asarray(forces, float)
             m = np.zeros_like(f) if moments is None else np.asarray(moments, float)
             self._blade_loads, self._blade_moments = list(f), list(m)
             pad = len(self.blades[0].stations) - self._n_load
             z = np.zeros((len(self.blades), pad, 3))
-            self._batch.apply_loads(self.mbs, np.concatenate([f @ self.R, z], axis=1),
+            self._state_set.apply_loads(self.mbs, np.concatenate([f @ self.R, z], axis=1),
                                     np.concatenate([m @ self.R, z], axis=1))
             return
         for k, body in enumerate(self.blades):

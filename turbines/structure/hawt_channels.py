@@ -43,26 +43,24 @@ class HawtChannels:
         self._load_back = (self.R @ frames.rotation_from_vector(-w_rotor * self._load_lead).T
                            if self._load_lead else self.R)
         kins = self._blade_channel_kinematics()
-        root = self._root_loads(kins)
-        for k, (pts, pos, p0, Rr) in enumerate(kins):
+        F_all, M0_all = (np.asarray(x) for x in self._root_loads(kins))   # (B, 3), origin
+        names = self._blade_names()
+        B = len(kins)
+        p0 = np.array([k[2] for k in kins])
+        # unpitched root axes of each blade (rotor frame times the root's reference frame)
+        Ru = R_rotor @ self._root_rotations                                  # (B, 3, 3)
+        Fr = np.einsum("bji,bj->bi", Ru, F_all)
+        Mr = np.einsum("bji,bj->bi", Ru, M0_all - cross_rows(p0, F_all))
+        tip = np.array([k[3].T @ (k[1][-1] - k[2]) for k in kins]) - self._stations.point[-1]
+        az = (phi + self._root_azimuths) % (2 * np.pi)
+        values = np.column_stack([az, np.full(B, pitch), Mr[:, 1], -Mr[:, 0], Mr[:, 2],
+                                  Fr, tip])
+        for nm, row in zip(names, values.tolist()):
+            ch.update(zip(nm, row))
+        M_top = M0_all - cross_rows(top_now, F_all)          # about the tower top
+        blade_sums = list(zip(F_all, M_top))
+        for k, (pts, pos, _p0, Rr) in enumerate(kins):
             n = k + 1
-            psi0, R0 = self._root0[k]
-            ch[f"azimuth_{n}"] = (phi + psi0) % (2 * np.pi)
-            ch[f"pitch_{n}"] = pitch
-            # root loads (force summation): what the blade exerts on the hub, unpitched root axes
-            F, M0 = root[0][k], root[1][k]                      # moment about the origin
-            blade_sums.append((F, M0 - cross_rows(top_now, F)))
-            M = M0 - cross_rows(p0, F)
-            Ru = R_rotor @ R0
-            F, M = Ru.T @ F, Ru.T @ M
-            ch[f"bladeRootBending_Mx_{n}"] = M[1]      # in-plane (+ driving the rotor)
-            ch[f"bladeRootBending_My_{n}"] = -M[0]     # out-of-plane (+ bending downwind)
-            ch[f"bladeRootTorsion_Mz_{n}"] = M[2]
-            ch[f"bladeRootForce_Fx_{n}"], ch[f"bladeRootForce_Fy_{n}"], \
-                ch[f"bladeRootForce_Fz_{n}"] = F
-            d = Rr.T @ (pos[-1] - p0) - self._stations.point[-1]
-            for a, v in zip("xyz", d):
-                ch[f"tipDeflection_{a}_{n}"] = v
             for s_arc, (Fs, Ms) in zip(self.section_arcs, self._sections(k, pts, Rr, pos)):
                 tag = f"{s_arc:g}m"
                 for a, v in zip("xyz", Fs):
@@ -72,11 +70,15 @@ class HawtChannels:
         if self.tower is not None:
             tb = self.tower.body
             tkin = tb.kinematics(mbs)
-            st = tb.states(mbs, kin=tkin)
+            if tb.model == "cms":            # the top station alone
+                top_pos, top_rot = tb.station_pose(-1, tkin)
+            else:
+                st = tb.states(mbs, kin=tkin)
+                top_pos, top_rot = st.position[-1], st.rotation[-1]
             self._top_reference_setup()
             top = self._top_reference
-            disp = R @ (st.position[-1] - top)
-            rot = _small_rotation(st.rotation[-1] @ self._top_rotation_ref.T)
+            disp = R @ (top_pos - top)
+            rot = _small_rotation(top_rot @ self._top_rotation_ref.T)
             acc = R @ (tb.accelerations(mbs, -1, kin=tkin)[-1] if tb.model == "cms" else
                        tb.accelerations(mbs)[-1])
             for a, v, r_, ac in zip("xyz", disp, R @ rot, acc):
@@ -109,6 +111,20 @@ class HawtChannels:
             for a, v in zip("xyz", R @ Fb):
                 ch[f"towerBottom_force_F{a}"] = v
         return ch
+
+    def _blade_names(self):
+        """Per blade, the names of its per-blade channels in the order :meth:`channels`
+        fills them (built once), and the stacked root azimuths and frames."""
+        if getattr(self, "_blade_channel_names", None) is None:
+            self._blade_channel_names = [
+                [f"azimuth_{n}", f"pitch_{n}", f"bladeRootBending_Mx_{n}",
+                 f"bladeRootBending_My_{n}", f"bladeRootTorsion_Mz_{n}",
+                 f"bladeRootForce_Fx_{n}", f"bladeRootForce_Fy_{n}", f"bladeRootForce_Fz_{n}",
+                 f"tipDeflection_x_{n}", f"tipDeflection_y_{n}", f"tipDeflection_z_{n}"]
+                for n in range(1, len(self._root0) + 1)]
+            self._root_azimuths = np.array([psi for psi, _ in self._root0])
+            self._root_rotations = np.array([R0 for _, R0 in self._root0])
+        return self._blade_channel_names
 
     def _blade_channel_kinematics(self):
         """Per blade: (lumped masses (arc, mass, position, acceleration), station positions

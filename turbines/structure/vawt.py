@@ -28,7 +28,17 @@ from ..definition.vawt import VawtDefinition
 from ..errors import DefinitionError
 from ..typed import Config, option
 from .beamfe import blade_fe
-from .bodies import BodyOptions, CmsBladeSet, CmsBody, States, Stations, add_blade, blade_stations
+from .bodies import (
+    BodyOptions,
+    CmsBladeSet,
+    CmsBody,
+    RigidBladeSet,
+    RigidBody,
+    States,
+    Stations,
+    add_blade,
+    blade_stations,
+)
 from .drive import Drive, DriveElement
 from .mass import MassProperties, lumps_properties, tributary_lumps, with_point_masses
 from .simulation import SimulationModel
@@ -201,8 +211,10 @@ class VawtModel(SimulationModel):
                 self._ref_frame.append(np.einsum("ij,njk->nik", Rb, load.frame))
                 self._tip_ref.append((o, Rb, tip.point[0]))
                 self._tip_frame.append(Rb @ tip.frame[0])
-            self._sets.append(CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody)
-                                                               for b in group_bodies) else None)
+            self._sets.append(
+                CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody) for b in group_bodies)
+                else RigidBladeSet(group_bodies) if all(isinstance(b, RigidBody)
+                                                        for b in group_bodies) else None)
         self._n_load = [len(i.arc) for i in self.info]
         self._loads = [np.zeros((n, 3)) for n in self._n_load]
         self._moments = [np.zeros((n, 3)) for n in self._n_load]

@@ -30,10 +30,26 @@ from .base import Body, States, Stations, blade_stations
 from .build import TowerBody, add_blade, add_tower
 from .chain import AncfBody, BeamBody
 from .cms import CmsBody, Foreshortening
-from .cms_set import CmsBladeSet
+from .cms_set import CmsBladeSet, RigidBladeSet
 from .options import BODY_MODELS, DEFAULT_DAMPING, BodyOptions
 from .rigid import RigidBody
 
-__all__ = ["BODY_MODELS", "DEFAULT_DAMPING", "AncfBody", "BeamBody", "Body", "BodyOptions",
-           "CmsBladeSet", "CmsBody", "Foreshortening", "RigidBody", "States", "Stations",
-           "TowerBody", "add_blade", "add_tower", "blade_stations"]
+__all__ = [
+           "BODY_MODELS",
+           "DEFAULT_DAMPING",
+           "AncfBody",
+           "BeamBody",
+           "Body",
+           "BodyOptions",
+           "CmsBladeSet",
+           "CmsBody",
+           "Foreshortening",
+           "RigidBladeSet",
+           "RigidBody",
+           "States",
+           "Stations",
+           "TowerBody",
+           "add_blade",
+           "add_tower",
+           "blade_stations",
+]

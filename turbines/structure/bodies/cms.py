@@ -228,6 +228,14 @@ class CmsBody(Body):
         return States(position=r + arm, rotation=rot, velocity=vel,
                       angular_velocity=w + (self._r @ qd) @ A.T)
 
+    def station_pose(self, index: int, kin) -> tuple[np.ndarray, np.ndarray]:
+        """Position and c2 frame of one station (``states(kin=kin)`` at ``index``, without
+        evaluating the others' frames)."""
+        r, A, _v, _w, _, _, q, qd, _ = kin
+        local = self._local(q, qd)[0][index]
+        rot = A @ frames.rotation_from_vector(self._r[index] @ q) @ self._frames[index]
+        return r + local @ A.T, rot
+
     def _local(self, q, qd):
         """Station positions and velocities (..., n, 3) relative to the floating frame, in its
         axes, for modal coordinates q, qd (..., nm) (one body, or a batch of identical ones)."""

@@ -7,7 +7,7 @@ import numpy as np
 from ...definition import frames
 from ...definition.frames import cross_rows
 from . import kernels
-from .cms import Kinematics, advance_kinematics
+from .cms import Kinematics, StationLayout, advance_kinematics
 
 
 class CmsBladeSet:
@@ -16,7 +16,7 @@ class CmsBladeSet:
 
     def __init__(self, bodies: list):
         self.bodies = bodies
-        lay = bodies[0].layout
+        lay = getattr(self, "_layout", None) or bodies[0].layout
         self.point, self.frames, self.u, self.r = lay.point, lay.frames, lay.u, lay.r
         n, _, nm = self.u.shape
         # station shapes as 2D matrices: one matmul per step instead of einsums
@@ -25,7 +25,7 @@ class CmsBladeSet:
         self._fs = lay.foreshortening
         self._identity_frames = bool(np.allclose(self.frames, np.eye(3), atol=1e-14))
         self._lump_local = lay.lump_pos
-        self._lump_S = lay.lump_shapes.reshape(-1, nm)          # (3 k, nm)
+        self._lump_S = lay.lump_shapes.reshape(3 * len(lay.lump_pos), nm)   # (3 k, nm)
         self._cache = None        # the stacked states of the step (set by states)
         # the compiled station kernel (numba, optional): contiguous copies of what it reads
         self.use_kernel = kernels.AVAILABLE
@@ -49,7 +49,8 @@ class CmsBladeSet:
         the frames' reference coordinates (B, 7), looked up once after assembly."""
         if self._index is None:
             frame = np.array([mbs.systemData.GetNodeLTGODE2(b.node) for b in self.bodies])
-            modal = np.array([mbs.systemData.GetNodeLTGODE2(b.modal_node) for b in self.bodies])
+            modal = np.array([mbs.systemData.GetNodeLTGODE2(b.modal_node) if self._U.shape[1]
+                              else [] for b in self.bodies], dtype=int).reshape(len(frame), -1)
             ref = np.asarray(mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Reference))
             self._index = (frame, modal, ref[frame])
         return self._index
@@ -157,5 +158,24 @@ class CmsBladeSet:
         for k, b in enumerate(self.bodies):
             mbs.SetLoadParameter(b._frame_loads[0], "loadVector", total_f[k].tolist())
             mbs.SetLoadParameter(b._frame_loads[1], "loadVector", total_m[k].tolist())
-            b.set_modal_force(mbs, gen[k])
+            if gen.shape[1]:
+                b.set_modal_force(mbs, gen[k])
 
+
+
+class RigidBladeSet(CmsBladeSet):
+    """:class:`CmsBladeSet`'s batched station states and loads for identical ``rigid`` blades
+    (a floating frame without modes): positions r + A p, frames A F, velocities v + w x arm,
+    angular velocities w. States and loads only; the channels read the bodies themselves."""
+
+    def __init__(self, bodies: list):
+        b0 = bodies[0]
+        n = len(b0._local)
+        zero = np.zeros((n, 3, 0))
+        layout = StationLayout(b0._local, b0._frames, zero, zero, None, b0._lump_pos,
+                               np.zeros((len(b0._lump_pos), 3, 0)))
+        self._layout = layout
+        super().__init__(bodies)
+
+    def channel_kinematics(self, mbs):  # pragma: no cover - not used for rigid blades
+        raise NotImplementedError("rigid blades record channels per body")

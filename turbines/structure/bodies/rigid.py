@@ -42,7 +42,7 @@ class RigidBody(Body):
         self.stations = stations.arc
         self._local = stations.point
         self._frames = stations.frame
-        self._loads = _frame_loads(mbs, self.root_marker)
+        self._loads = self._frame_loads = _frame_loads(mbs, self.root_marker)
 
     def root_frame(self, mbs):
         return (_output(mbs, self.node, "Position"),
