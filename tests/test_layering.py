@@ -11,10 +11,11 @@ ALLOWED = {
     "turbines.definition": {"turbines.definition", "turbines.errors", "turbines.typed",
                             "turbines.registry"},
     "turbines.structure": {"turbines.definition", "turbines.structure", "turbines.errors",
-                           "turbines.typed", "turbines.registry", "turbines.channels", "exudyn"},
+                           "turbines.typed", "turbines.registry", "turbines.channels",
+                           "turbines.compiled", "exudyn"},
     "turbines": {"turbines", "exudyn"},
     "aero": {"aero", "turbines.definition", "turbines.errors", "turbines.typed",
-             "turbines.registry"},
+             "turbines.registry", "turbines.compiled"},
     "loads": {"loads", "aero", "turbines", "exudyn"},
 }
 

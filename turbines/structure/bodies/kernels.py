@@ -13,28 +13,20 @@ False. tests/test_speed_paths.py checks the kernel against the numpy code.
 """
 from __future__ import annotations
 
-import importlib.util
 import math
 
 import numpy as np
 
-#: the compiled kernel can run (numba is installed; it is imported at the first use, so that
-#: processes that never call a kernel do not pay for loading it)
-AVAILABLE = importlib.util.find_spec("numba") is not None
+from ...compiled import AVAILABLE, compile_loops
+
+# AVAILABLE (from turbines.compiled): the compiled kernels can run (numba is installed)
+__all__ = ["AVAILABLE", "loads", "stations"]
 #: the loop functions replaced by their compiled versions at the first use
 _LOOPS = ("_rodrigues", "_stations", "_loads")
-_compiled = False
 
 
 def _compile() -> None:
-    """Compile the loop functions (numba, cached on disk; IEEE semantics for 0/0 and x/0, on
-    which the numpy code relies) and put them in place of the Python ones."""
-    global _compiled
-    if not _compiled:
-        import numba  # the optional 'fast' extra
-        for name in _LOOPS:
-            globals()[name] = numba.njit(cache=True, error_model="numpy")(globals()[name])
-        _compiled = True
+    compile_loops(globals(), _LOOPS)
 
 
 def _rodrigues(t0, t1, t2, out):
