@@ -180,3 +180,25 @@ def test_batched_rigid_blades_equal_the_bodies_own_states(use_kernel):
         own = [np.array(model.mbs.GetLoadParameter(ld, "loadVector")) for ld in body._loads]
         for a, b in zip(own, total):
             assert np.abs(a - b).max() <= 1e-9 * max(np.abs(a).max(), 1.0)
+
+
+def test_solver_statistics_and_options_reach_exudyn():
+    """df.attrs['solver'] holds Exudyn's own counts (at least one Newton iteration per step,
+    Jacobian updates fewer than iterations); a solver option changes them (full Newton: a
+    Jacobian at every iteration); an unknown setting is an error naming it."""
+    from loads.build import build
+    from loads.hawt import steady_wind
+    from turbines.structure.bodies import BodyOptions
+    case = steady_wind(wind_speed=11.0, duration=0.4, h=0.04, blade=BodyOptions(model="rigid"),
+                       tower=None)
+    model, _ = build(case)
+    st = model.run(0.4, h=0.04).attrs["solver"]
+    assert st["steps"] == 10 and st["newton_iterations"] >= 10
+    assert 1 <= st["jacobians"] < st["newton_iterations"]
+    model, _ = build(case)
+    model.solver_options = {"timeIntegration.newton.useModifiedNewton": False}
+    full = model.run(0.4, h=0.04).attrs["solver"]
+    assert full["jacobians"] == full["newton_iterations"]
+    model.solver_options = {"timeIntegration.newton.noSuchSetting": 1}
+    with pytest.raises(ValueError, match="noSuchSetting"):
+        model.run(0.04, h=0.04)

@@ -83,7 +83,9 @@ class SimulationModel:
         if solver is None:
             return {}
         it = solver.it
-        return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+        # Exudyn's currentStepIndex is the index of the next step (1 before the first)
+        return {"steps": int(it.currentStepIndex) - 1,
+                "newton_iterations": int(it.newtonStepsCount),
                 "jacobians": int(it.newtonJacobiCount)}
 
     def _before_step(self, t: float, h: float) -> None:
