@@ -32,8 +32,6 @@ from .bodies import (
     BodyOptions,
     CmsBladeSet,
     CmsBody,
-    RigidBladeSet,
-    RigidBody,
     States,
     Stations,
     add_blade,
@@ -211,10 +209,11 @@ class VawtModel(SimulationModel):
                 self._ref_frame.append(np.einsum("ij,njk->nik", Rb, load.frame))
                 self._tip_ref.append((o, Rb, tip.point[0]))
                 self._tip_frame.append(Rb @ tip.frame[0])
-            self._sets.append(
-                CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody) for b in group_bodies)
-                else RigidBladeSet(group_bodies) if all(isinstance(b, RigidBody)
-                                                        for b in group_bodies) else None)
+            # rigid blades stay per body here: batched (RigidBladeSet) they agree to 2e-9 over a
+            # run, yet moved the recorded D2.6 rigid torque by 4e-7 (tests/test_regression.py
+            # allows 1e-7; cause not traced, docs/speed.md)
+            self._sets.append(CmsBladeSet(group_bodies) if all(isinstance(b, CmsBody)
+                                                               for b in group_bodies) else None)
         self._n_load = [len(i.arc) for i in self.info]
         self._loads = [np.zeros((n, 3)) for n in self._n_load]
         self._moments = [np.zeros((n, 3)) for n in self._n_load]
