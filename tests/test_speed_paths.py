@@ -202,3 +202,19 @@ def test_solver_statistics_and_options_reach_exudyn():
     model.solver_options = {"timeIntegration.newton.noSuchSetting": 1}
     with pytest.raises(ValueError, match="noSuchSetting"):
         model.run(0.04, h=0.04)
+
+
+def test_tower_top_pose_alone_equals_the_full_station_states():
+    """The tower channels evaluate only the top station's pose (CmsBody.station_pose): equal
+    to the last of the full station states, mid-run with the tower deflected."""
+    from loads.build import build
+    from loads.hawt import steady_wind
+    model, coupling = build(steady_wind(wind_speed=11.0, duration=1.0, h=0.04))
+    model.run(0.6, h=0.04, on_step=coupling)
+    tb = model.tower.body
+    kin = tb.kinematics(model.mbs)
+    pos, rot = tb.station_pose(-1, kin)
+    st = tb.states(model.mbs, kin=kin)
+    assert np.abs(pos - st.position[-1]).max() <= 1e-12 * np.abs(st.position[-1]).max()
+    assert np.abs(rot - st.rotation[-1]).max() <= 1e-12
+    assert np.abs(st.position[-1] - model._top_reference).max() > 1e-3    # deflected

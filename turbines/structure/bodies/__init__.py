@@ -34,22 +34,6 @@ from .cms_set import CmsBladeSet, RigidBladeSet
 from .options import BODY_MODELS, DEFAULT_DAMPING, BodyOptions
 from .rigid import RigidBody
 
-__all__ = [
-           "BODY_MODELS",
-           "DEFAULT_DAMPING",
-           "AncfBody",
-           "BeamBody",
-           "Body",
-           "BodyOptions",
-           "CmsBladeSet",
-           "CmsBody",
-           "Foreshortening",
-           "RigidBladeSet",
-           "RigidBody",
-           "States",
-           "Stations",
-           "TowerBody",
-           "add_blade",
-           "add_tower",
-           "blade_stations",
-]
+__all__ = ["BODY_MODELS", "DEFAULT_DAMPING", "AncfBody", "BeamBody", "Body", "BodyOptions",
+           "CmsBladeSet", "CmsBody", "Foreshortening", "RigidBladeSet", "RigidBody", "States",
+           "Stations", "TowerBody", "add_blade", "add_tower", "blade_stations"]

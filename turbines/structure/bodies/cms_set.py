@@ -55,19 +55,24 @@ class CmsBladeSet:
             self._index = (frame, modal, ref[frame])
         return self._index
 
-    def _stacked(self, mbs, lead: float = 0.0):
-        """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) from one
-        read of the system's coordinates and moved ``lead`` ahead in one batched step (one
-        rotation conversion for all blades)."""
+    def _coordinates(self, mbs):
+        """One read of the system's coordinate vectors: the blades' frame coordinates
+        (position, Euler parameters; B, 7) and their first and second derivatives, and the
+        modal coordinates with theirs (B, nm)."""
         frame, modal, ref = self._indices(mbs)
         sd = mbs.systemData
         x = np.asarray(sd.GetODE2Coordinates())
         xd = np.asarray(sd.GetODE2Coordinates_t())
         xdd = np.asarray(sd.GetODE2Coordinates_tt())
-        c, cd, cdd = ref + x[frame], xd[frame], xdd[frame]
+        return ref + x[frame], xd[frame], xdd[frame], x[modal], xd[modal], xdd[modal]
+
+    def _stacked(self, mbs, lead: float = 0.0):
+        """:meth:`CmsBody.kinematics` of every blade, stacked into arrays (B, ...) from one
+        read of the system's coordinates and moved ``lead`` ahead in one batched step (one
+        rotation conversion for all blades)."""
+        c, cd, cdd, q, qd, qdd = self._coordinates(mbs)
         A, w, al = frames.euler_parameter_frames(c[:, 3:], cd[:, 3:], cdd[:, 3:])
-        kin = Kinematics(c[:, :3], A, cd[:, :3], w, cdd[:, :3], al, x[modal], xd[modal],
-                         xdd[modal])
+        kin = Kinematics(c[:, :3], A, cd[:, :3], w, cdd[:, :3], al, q, qd, qdd)
         return advance_kinematics(kin, lead) if lead else kin
 
     def kinematics(self, mbs, lead: float = 0.0):
@@ -102,15 +107,10 @@ class CmsBladeSet:
 
     def _kernel_states(self, mbs, lead):
         """:meth:`states` through :func:`turbines.structure.bodies.kernels.stations`."""
-        frame, modal, ref = self._indices(mbs)
-        sd = mbs.systemData
-        x = np.asarray(sd.GetODE2Coordinates())
-        xd = np.asarray(sd.GetODE2Coordinates_t())
-        xdd = np.asarray(sd.GetODE2Coordinates_tt())
         point, U, Rs, fr, H, Wt = self._k_args
         pos, rot, vel, angvel, A, arm = kernels.stations(
-            ref + x[frame], xd[frame], xdd[frame], x[modal], xd[modal], xdd[modal], lead,
-            point, U, Rs, fr, self._identity_frames, H, Wt, self._fs_end, self._fs is not None)
+            *self._coordinates(mbs), lead, point, U, Rs, fr, self._identity_frames, H, Wt,
+            self._fs_end, self._fs is not None)
         self._cache = (None, A, None, arm)
         return pos, rot, vel, angvel
 
