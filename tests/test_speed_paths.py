@@ -199,9 +199,10 @@ def test_solver_statistics_and_options_reach_exudyn():
     model.solver_options = {"timeIntegration.newton.useModifiedNewton": False}
     full = model.run(0.4, h=0.04).attrs["solver"]
     assert full["jacobians"] == full["newton_iterations"]
-    model.solver_options = {"timeIntegration.newton.noSuchSetting": 1}
-    with pytest.raises(ValueError, match="noSuchSetting"):
-        model.run(0.04, h=0.04)
+    for bad in ("timeIntegration.newton.noSuchSetting", "timeIntegration.noSuchGroup.x"):
+        model.solver_options = {bad: 1}
+        with pytest.raises(ValueError, match=bad.replace(".", r"\.")):
+            model.run(0.04, h=0.04)
 
 
 def test_tower_top_pose_alone_equals_the_full_station_states():

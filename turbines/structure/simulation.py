@@ -71,8 +71,8 @@ class SimulationModel:
             *parents, name = path.split(".")
             target = s
             for p in parents:
-                target = getattr(target, p)
-            if not hasattr(target, name):
+                target = getattr(target, p, None)
+            if target is None or not hasattr(target, name):
                 raise ValueError(f"solver_options: Exudyn has no setting {path!r}")
             setattr(target, name, value)
         return s
