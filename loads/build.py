@@ -20,8 +20,12 @@ from turbines.structure.hawt import TurbineModel, TurbineOptions
 from turbines.structure.vawt import VawtModel, VawtOptions
 
 from .config import RunConfig, check_for_turbine, default_time_step
+from .controller import BaselineController, Controller, ControlLoop, cached_tuning
+from .discon import DisconController
 from .hawt import AeroCoupling, stall_warnings
+from .iec import gust_series
 from .procedures import TorqueCase
+from .turbulence import FullField, generate_mann, read_bts, turbulence_sigma
 from .vawt import StreamtubeCoupling, TabulatedLoads
 from .wind import WindField
 
@@ -38,33 +42,108 @@ def series(path, column):
     return df["time_s"].to_numpy(float), df[column].to_numpy(float)
 
 
+def build_controller(config, defn) -> tuple[Controller, float]:
+    """The controller of ``config`` (a :class:`~loads.config.RunConfig` with
+    ``drive.controller``) for ``defn``, and the rotor speed [rad/s] to start at: the
+    configured one, else the steady curve's at the mean hub wind (the pitch starts there too)."""
+    d = config.drive
+    tuning = cached_tuning(config.turbine.name, config.turbine.variant, d.control)
+    omega0, pitch0 = tuning.initial(config.wind.speed_m_s)
+    if d.speed_rpm is not None or d.omega_rad_s is not None:
+        omega0 = d.speed(defn.operation.rated_rotor_speed_rpm)
+    if d.controller == "discon":
+        return DisconController(d.control, defn, omega0, pitch0), omega0
+    return BaselineController(tuning, d.control, omega0, pitch0), omega0
+
+
 @TURBINE_KINDS.decorator("hawt")
 def build_hawt(config: RunConfig, defn):
     """The HAWT model (:class:`TurbineModel`) and its BEM coupling."""
     d, s = config.drive, config.structure
-    pitch = d.pitch_deg
+    pitch, controller = d.pitch_deg, None
     if d.pitch_file is not None:
         t, p = series(d.pitch_file, "pitch_deg")
         pitch = lambda x: float(np.interp(x, t, p))  # noqa: E731
+    if d.controller is not None:
+        controller, omega0 = build_controller(config, defn)
+        pitch, d = controller.pitch_deg, d.replace(speed_rpm=None, omega_rad_s=omega0)
     model = TurbineModel(defn, TurbineOptions(
         blade=s.blade, tower=None if s.tower.model == "rigid" else s.tower, gravity=s.gravity,
         pitch_deg=pitch, spectral_radius=s.spectral_radius, threads=s.threads or 2,
         rotor=d))
     a = config.aero
     if a.model == "none":
-        return model, None
-    w = config.wind
-    ts = series(w.file, "speed_m_s") if w.kind == "file" else None
-    wind = WindField(ts[1][0] if ts else w.speed_m_s, w.shear_exponent,
-                     defn.layout.hub_height_m, w.step_time_s, w.step_to_m_s, ts,
-                     direction=np.radians(w.direction_deg))
+        return model, None if controller is None else ControlLoop(controller)
     rotor = RotorGeometry.from_turbine(defn, arcs=model.load_stations.arc)
+    wind = wind_field(config, defn.layout.hub_height_m, 2 * rotor.tip_radius)
     coupling = AeroCoupling(model, UnsteadyBEM(rotor, a.inflow, a.bem,
                                                dynamic_stall=a.dynamic_stall,
                                                unsteady=a.unsteady), wind,
                             midstep=a.midstep, station_blades=a.station_channel_blades,
                             flow_curvature=a.flow_curvature)
-    return model, coupling
+    return model, coupling if controller is None else ControlLoop(controller, coupling)
+
+
+#: optional columns of a wind file beside time_s and speed_m_s (IEC gusts, as OpenFAST's
+#: hub-height file): direction [deg], linear shear across the rotor diameter [m/s]
+EVENT_COLUMNS = ("direction_deg", "vertical_shear_m_s", "horizontal_shear_m_s")
+
+
+def wind_field(config: RunConfig, hub_height: float, diameter: float) -> WindField:
+    """The HAWT wind of ``config``: uniform, sheared, a step, a hub-height file (with the
+    optional :data:`EVENT_COLUMNS`) or turbulent full-field wind (read or generated)."""
+    w = config.wind
+    direction = np.radians(w.direction_deg)
+    if w.kind == "turbulent":
+        field = turbulent_field(config, hub_height, diameter)
+        return WindField(field.mean_speed, 0.0, hub_height, direction=direction, field=field)
+    ts = events = None
+    if w.kind == "gust":
+        g = gust_series(w.gust, w.gust_sign, w.speed_m_s, w.turbulence_class, diameter,
+                        hub_height, w.gust_start_s, config.duration_s)
+        ts = (g["time_s"], g["speed_m_s"])
+        events = (g["time_s"], np.radians(g["direction_deg"]), g["vertical_shear_m_s"],
+                  g["horizontal_shear_m_s"])
+    if w.kind == "file":
+        ts = series(w.file, "speed_m_s")
+        df = pd.read_csv(w.file, comment="#")
+        if any(c in df.columns for c in EVENT_COLUMNS):
+            cols = []
+            for c in EVENT_COLUMNS:
+                v = pd.to_numeric(df[c], errors="coerce").to_numpy(float) if c in df else \
+                    np.zeros(len(df))
+                bad = np.flatnonzero(~np.isfinite(v))
+                if len(bad):
+                    raise DefinitionError("expected finite numbers", w.file, f"{c}[{bad[0]}]",
+                                          df[c].iloc[bad[0]])
+                cols.append(v)
+            events = (ts[0], np.radians(cols[0]), cols[1], cols[2])
+    return WindField(ts[1][0] if ts else w.speed_m_s, w.shear_exponent, hub_height,
+                     w.step_time_s, w.step_to_m_s, ts, direction=direction, events=events,
+                     diameter=diameter)
+
+
+def turbulent_field(config: RunConfig, hub_height: float, diameter: float) -> FullField:
+    """The full field of a turbulent case: the .bts file (it must cover the run), or Mann
+    turbulence generated for the case's seed, hub speed and IEC class and model, on a square
+    grid 1.15 rotor diameters wide."""
+    w = config.wind
+    if w.turbulence_file is not None:
+        field = read_bts(w.turbulence_file)
+        if not field.periodic and field.duration < config.duration_s - 1e-9:
+            raise DefinitionError(f"the field lasts {field.duration:g} s, the run "
+                                  f"{config.duration_s:g} s", w.turbulence_file,
+                                  "wind.turbulence_file")
+        return field
+    if config.seed is None:
+        raise DefinitionError("generated turbulence needs a seed (reproducible fields)", None,
+                              "seed", None)
+    if w.turbulence_model == "EWM":
+        sigma = 0.11 * w.speed_m_s            # IEC 61400-1 6.3.3.1, turbulent extreme wind
+    else:
+        sigma = turbulence_sigma(w.speed_m_s, w.turbulence_class, w.turbulence_model)
+    return generate_mann(w.speed_m_s, hub_height, sigma, config.duration_s, config.seed,
+                         1.15 * diameter, w.turbulence_grid, shear=w.shear_exponent)
 
 
 def wind_of(config: RunConfig):

@@ -29,6 +29,7 @@ from turbines import load_turbine
 from turbines.errors import DefinitionError
 
 from .config import RunConfig, check_for_turbine, resolve_paths
+from .iec import expand_dlc
 
 #: short tags of common sweep paths in case names (others: the path's last segment)
 SWEEP_TAGS = {"wind.speed_m_s": "wind", "structure.blade.model": "blade",
@@ -87,6 +88,29 @@ def expand(data: Mapping, source: str) -> list[dict]:
     return out
 
 
+def expand_all(data: Mapping, source: str, folder: Path | None = None) -> list[dict]:
+    """:func:`expand`, and before it a ``dlc:`` section (:func:`loads.iec.expand_dlc`): every
+    load case of it on the base case, then each swept."""
+    spec = data.get("dlc")
+    if not isinstance(spec, Mapping):
+        return expand(data, source)
+    base = {k: v for k, v in data.items() if k not in ("dlc", "sweep")}
+    turbine = base.get("turbine") or {}
+    turbine = {"name": turbine} if isinstance(turbine, str) else dict(turbine)
+    try:
+        defn = load_turbine(turbine.get("name", "iwt-7.5-164"), turbine.get("variant"))
+    except DefinitionError:
+        defn = load_turbine(Path(folder or ".") / turbine.get("name", ""), turbine.get("variant"))
+    if defn.kind != "hawt":
+        raise DefinitionError("the IEC load cases are for HAWTs", source, "dlc", defn.name)
+    out = []
+    for case in expand_dlc(base, spec, source, defn):
+        if data.get("sweep"):
+            case = {**case, "sweep": data["sweep"]}
+        out += expand(case, source)
+    return out
+
+
 def config_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = None
                      ) -> RunConfig:
     """Validate one (already swept) case mapping against the tree and its turbine; relative
@@ -123,7 +147,8 @@ def load_cases(path) -> list[RunConfig]:
         raise DefinitionError(f"invalid YAML: {exc}", source) from None
     if not isinstance(data, Mapping):
         raise DefinitionError("expected a mapping of run fields", source, None, data)
-    cases = [config_from_dict(d, source, path.parent) for d in expand(data, source)]
+    cases = [config_from_dict(d, source, path.parent) for d in expand_all(data, source,
+                                                                          path.parent)]
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise DefinitionError("case names must be unique after the sweep", source, "name", names)

@@ -50,14 +50,19 @@ from turbines.structure.drive import Drive
 from turbines.structure.simulation import is_step_multiple, output_steps
 from turbines.typed import Config, option
 
+from .turbulence import iec_class
+
 #: aerodynamic load sources (couplings) by turbine kind; :mod:`loads.build` registers builders
 COUPLINGS = Registry("aerodynamic load model")
 COUPLINGS.register("none", {"hawt", "vawt"}, "no aerodynamic loads")
 COUPLINGS.register("bem", {"hawt"}, "live blade-element momentum loads (HAWT)")
 COUPLINGS.register("tabulated", {"vawt"}, "azimuth x wind tables of fn, ft, m (VAWT, D2.6)")
 COUPLINGS.register("streamtube", {"vawt"}, "live streamtube loads (VAWT)")
-#: closed-loop controllers for the drive (the load-case issue registers the first ones)
+#: closed-loop controllers for the drive (:mod:`loads.controller`)
 CONTROLLERS = Registry("controller")
+CONTROLLERS.register("baseline", None, "built-in variable-speed, pitch-regulated controller "
+                     "tuned from the steady aerodynamics")
+CONTROLLERS.register("discon", None, "a Bladed-style DISCON shared library (e.g. ROSCO)")
 PROCEDURES = ("simulate", "imposed-rotation-torque", "rigid-vs-flexible")
 #: ADAMS' default modal damping for flexible bodies (1 % below 100 Hz), as D2.6 used ADAMS
 XROTOR_DAMPING = {k: 0.01 for k in ("flap", "edge", "torsion", "axial", "other")}
@@ -91,6 +96,43 @@ class StructureConfig(Config):
 
 
 @dataclass(frozen=True)
+class ControllerConfig(Config):
+    """Settings of the closed-loop controllers (:mod:`loads.controller`). The baseline's gains
+    are tuned from the steady aerodynamics; the DISCON controller reads its own parameter
+    file."""
+
+    sample_time_s: float | None = option(None, gt=0.0, unit="s",
+                                         doc="controller step; default the time step")
+    speed_filter_hz: float = option(0.25, gt=0.0, unit="Hz",
+                                    doc="corner of the first-order low-pass on the measured "
+                                        "generator speed")
+    pitch_frequency_rad_s: float = option(0.6, gt=0.0, unit="rad/s",
+                                          doc="natural frequency of the closed speed loop "
+                                              "above rated (gain scheduling target)")
+    pitch_damping: float = option(0.7, gt=0.0, doc="damping ratio of the closed speed loop")
+    max_pitch_rate_deg_s: float = option(8.0, gt=0.0, unit="deg/s", doc="pitch rate limit")
+    max_pitch_deg: float = option(90.0, le=90.0, unit="deg", doc="pitch range top")
+    actuator_frequency_hz: float = option(1.0, gt=0.0, unit="Hz",
+                                          doc="pitch actuator: second-order natural frequency")
+    actuator_damping: float = option(0.7, gt=0.0, lt=1.0, doc="pitch actuator damping ratio")
+    above_rated: str = option("power", choices=("power", "torque"),
+                              doc="generator torque above rated: constant power or torque")
+    transition_slip: float = option(0.1, gt=0.0, lt=1.0,
+                                    doc="region 2.5: the torque line reaches rated torque at "
+                                        "99 % of rated speed from zero at rated / (1 + slip)")
+    region_15_margin: float = option(0.1, gt=0.0, lt=1.0,
+                                     doc="region 1.5 spans min speed .. (1 + margin) x min")
+    region_3_pitch_deg: float = option(1.0, ge=0.0, unit="deg",
+                                       doc="pitch above fine that switches the torque to its "
+                                           "above-rated law")
+    torque_rate: float = option(0.35, gt=0.0, unit="1/s",
+                                doc="torque rate limit, fraction of rated torque per second")
+    library: str | None = option(None, doc="discon: controller shared library (.so/.dll)")
+    parameter_file: str | None = option(None, doc="discon: the library's input file "
+                                        "(ROSCO: DISCON.IN)")
+
+
+@dataclass(frozen=True)
 class DriveConfig(Drive):
     """The rotor drive (:class:`turbines.structure.drive.Drive`, both turbine kinds) plus the
     pitch and the controller slot."""
@@ -98,19 +140,57 @@ class DriveConfig(Drive):
     pitch_deg: float = option(0.0, unit="deg", doc="HAWT: fixed collective pitch")
     pitch_file: str | None = option(None, doc="HAWT: CSV with time_s, pitch_deg (instead)")
     controller: str | None = option(None, choices=CONTROLLERS,
-                                    doc="closed-loop controller (none registered yet)")
+                                    doc="HAWT closed-loop controller of generator torque and "
+                                        "collective pitch (drive.mode free)")
+    control: ControllerConfig = option(ControllerConfig(), doc="controller settings")
+
+    def _check(self):
+        super()._check()
+        if self.controller is not None:
+            if self.mode != "free":
+                raise DefinitionError("a controller drives a free rotor: set drive.mode: free",
+                                      None, "mode", self.mode)
+            if self.pitch_file is not None:
+                raise DefinitionError("the controller sets the pitch; drop the pitch series",
+                                      None, "pitch_file", self.pitch_file)
+            if self.pitch_deg != 0.0:
+                raise DefinitionError("the controller sets the pitch (it starts on the steady "
+                                      "curve); drop pitch_deg", None, "pitch_deg",
+                                      self.pitch_deg)
+        if self.controller == "discon" and not self.control.library:
+            raise DefinitionError("the discon controller needs control.library", None,
+                                  "control.library", None)
 
 
 @dataclass(frozen=True)
 class WindConfig(Config):
-    """Inflow: uniform, power-law shear, a step, or a hub-height series from a file."""
+    """Inflow: uniform, power-law shear, a step, a hub-height series from a file (optionally
+    with direction and linear-shear columns: the IEC gusts), or turbulent full-field wind from
+    a TurbSim .bts file or generated (Mann model, the run's ``seed``)."""
 
-    kind: str = option("uniform", choices=("uniform", "shear", "step", "file"))
+    kind: str = option("uniform", choices=("uniform", "shear", "step", "file", "turbulent",
+                                           "gust"))
     speed_m_s: float = option(11.0, ge=0.0, unit="m/s", doc="hub-height wind speed")
     shear_exponent: float = option(0.0, ge=0.0, doc="power-law exponent (kind shear)")
     step_time_s: float | None = option(None, ge=0.0, unit="s", doc="kind step: when")
     step_to_m_s: float | None = option(None, gt=0.0, unit="m/s", doc="kind step: speed after")
-    file: str | None = option(None, doc="kind file: CSV with time_s, speed_m_s")
+    file: str | None = option(None, doc="kind file: CSV with time_s, speed_m_s and optional "
+                              "direction_deg, vertical_shear_m_s, horizontal_shear_m_s (linear "
+                              "shear: speed difference across the rotor diameter)")
+    turbulence_file: str | None = option(None, doc="kind turbulent: TurbSim .bts file (else "
+                                         "generated)")
+    turbulence_class: str = option("IB", doc="kind turbulent, generated: IEC class, e.g. IB")
+    turbulence_model: str = option("NTM", choices=("NTM", "ETM", "EWM"),
+                                   doc="generated: normal, extreme turbulence, or the "
+                                       "50-year extreme wind's (sigma = 0.11 V_hub)")
+    turbulence_grid: int = option(33, ge=5, doc="generated: points per side of the grid "
+                                  "(1.15 rotor diameters wide)")
+    gust: str = option("EOG", choices=("EOG", "EDC", "ECD", "EWS-V", "EWS-H"),
+                       doc="kind gust: the IEC 61400-1 event (loads.iec.gust_series) on the "
+                           "power-law profile; sigma and V_ref from turbulence_class")
+    gust_sign: int = option(1, ge=-1, le=1, doc="kind gust: +1 or -1, direction of EDC, ECD "
+                            "and EWS")
+    gust_start_s: float = option(10.0, ge=0.0, unit="s", doc="kind gust: when it starts")
     direction_deg: float = option(0.0, gt=-90.0, lt=90.0, unit="deg",
                                   doc="HAWT yaw misalignment (wind direction about vertical)")
 
@@ -121,6 +201,10 @@ class WindConfig(Config):
                                   else "step_time_s", None)
         if self.kind == "file" and not self.file:
             raise DefinitionError("kind file needs a file", None, "file", self.file)
+        if self.kind in ("turbulent", "gust"):
+            iec_class(self.turbulence_class, "turbulence_class")
+        if self.gust_sign == 0:
+            raise DefinitionError("must be +1 or -1", None, "gust_sign", 0)
         if self.kind == "shear" and self.shear_exponent == 0.0:
             raise DefinitionError("kind shear needs shear_exponent > 0", None, "shear_exponent",
                                   self.shear_exponent)
@@ -244,7 +328,9 @@ class RunConfig(Config):
     duration_s: float = option(60.0, gt=0.0, unit="s", doc="simulated time (simulate)")
     time_step_s: float | None = option(None, gt=0.0, unit="s",
                                        doc="time step; default per turbine kind and model")
-    seed: int | None = option(None, doc="random seed (turbulence)")
+    seed: int | None = option(None, doc="random seed (generated turbulence)")
+    dlc: str | None = option(None, doc="the IEC 61400-1 load case this run belongs to (set by "
+                             "a dlc: section; post-processing reads its safety factor)")
 
     def _check(self):
         if self.time_step_s is not None and self.time_step_s > self.duration_s:
@@ -271,7 +357,7 @@ def hawt_step_kind(config: RunConfig, definition=None) -> str:
             or d.speed_rpm == 0.0 or d.omega_rad_s == 0.0):
         return "fine"
     op = getattr(definition, "operation", None)
-    if op is not None:
+    if op is not None and d.controller is None:     # a controller pitches out of stall
         w = config.wind
         wind = max(w.speed_m_s, w.step_to_m_s or 0.0) if w.kind != "file" else w.speed_m_s
         fine_pitch = op.fine_pitch_deg if op.fine_pitch_deg is not None else 0.0
@@ -313,11 +399,20 @@ def check_for_turbine(config: RunConfig, kind: str, source: str | None = None) -
     if config.procedure.kind == "simulate":
         _check_output_interval(config, config.time_step_s or default_time_step(config, kind),
                                source)
+    w = config.wind
+    if w.kind == "turbulent" and w.turbulence_file is None and config.seed is None:
+        bad("generated turbulence needs a seed (reproducible fields)", "seed", None)
     allowed = [m for m in COUPLINGS if kind in COUPLINGS.get(m)]
     if config.aero.model not in allowed:
         bad(f"not available for a {kind.upper()}; choose one of {allowed}", "aero.model",
             config.aero.model)
     if kind == "vawt":
+        if config.wind.kind in ("turbulent", "gust"):
+            bad("turbulent wind and IEC gusts are for HAWTs (the VAWT couplings take a hub "
+                "speed)", "wind.kind", config.wind.kind)
+        if config.drive.controller is not None:
+            bad("the controllers are for HAWTs (the X-Rotor's drive is imposed or a torque "
+                "law)", "drive.controller", config.drive.controller)
         if config.wind.direction_deg != 0.0:
             bad("a yaw misalignment is for HAWTs", "wind.direction_deg",
                 config.wind.direction_deg)
@@ -387,6 +482,9 @@ def resolve_paths(config: RunConfig, folder: Path, source: str | None = None) ->
             pitch_file=existing(config.drive.pitch_file, "drive.pitch_file"))
         check_series(changes["drive"].pitch_file, "pitch_deg", "drive.pitch_file",
                      config.duration_s if simulate else None)
+    if config.wind.turbulence_file is not None:
+        changes["wind"] = changes.get("wind", config.wind).replace(
+            turbulence_file=existing(config.wind.turbulence_file, "wind.turbulence_file"))
     if config.aero.table is not None:
         changes["aero"] = config.aero.replace(table=existing(config.aero.table, "aero.table"))
     return config.replace(**changes)

@@ -25,9 +25,10 @@ def _sample(row):
     default, tp = row["default"], row["type"]
     if "Mapping" in tp:
         return {k: 0.02 for k in default}
-    if "choices" in row and row["choices"] == () and row["type"].startswith("str") and \
-            row["path"].endswith("controller"):
-        return None                       # the controller registry is empty until issue 17
+    if row["path"] == "wind.gust_sign":
+        return -1                         # +1 or -1
+    if row["path"] in ("drive.control.max_pitch_deg", "drive.control.actuator_damping"):
+        return default * 0.8              # bounded above (90 deg, damping < 1)
     if row.get("choices"):
         options = [c for c in row["choices"] if c != default]
         if "tuple" in tp:
@@ -71,6 +72,8 @@ def test_every_config_field_is_settable_from_yaml():
             data["aero"] = {}
         if row["path"] == "aero.flow_curvature":        # part of the unsteady model
             data["aero"]["unsteady"] = "attached"
+        if row["path"] == "drive.controller":           # a controller drives a free rotor
+            data["drive"] = {"mode": "free"}
         target = data
         keys = row["path"].split(".")
         for k in keys[:-1]:
@@ -90,8 +93,7 @@ def test_every_config_field_is_settable_from_yaml():
             plain = dict(plain)
             value = {**plain, **value}
         assert plain == value, row["path"]
-    # skipped only where no other value exists: no controller is registered yet
-    assert unset == ["drive.controller"], unset
+    assert unset == [], unset
 
 
 @pytest.mark.parametrize("data, field", [

@@ -95,7 +95,7 @@ def test_the_import_graph_has_no_cycle():
 
 def test_imports_are_at_module_level():
     """Function-level imports hide cycles; the only ones allowed load optional extras."""
-    optional = {"distributed", "dask", "windIO", "numba"}
+    optional = {"distributed", "dask", "windIO", "numba", "hipersim"}
     bad = []
     for _name, path in _modules():
         tree = ast.parse(path.read_text())

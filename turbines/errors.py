@@ -33,3 +33,8 @@ class DefinitionError(ValueError):
             parts.append(f"value {value!r}")
         where = ", ".join(parts)
         super().__init__(f"{where}: {message}" if where else message)
+
+
+class RunError(RuntimeError):
+    """A component failed while a simulation ran (a controller library returned an error):
+    the run stops there, keeps what it computed and reports the failure as its status."""

@@ -150,6 +150,14 @@ class DriveElement:
         elif self._law:
             self.set_resistant_torque(d.resistant_torque(speed))
 
+    def command_torque(self, torque_nm: float) -> None:
+        """A controller's generator torque [N m] (free rotor): held until the next command,
+        replacing the torque law."""
+        if self.imposed:
+            raise ValueError("the rotor speed is imposed: a torque command needs a free drive")
+        self._law = False
+        self.set_resistant_torque(torque_nm)
+
     def release(self, torque_nm: float) -> None:
         """Remove the speed constraint and brake the rotor with a constant torque [N m]."""
         if not np.isfinite(torque_nm):

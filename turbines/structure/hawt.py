@@ -51,8 +51,9 @@ class TurbineOptions(Config):
     """How to build the turbine model.
 
     ``tower=None`` makes the tower rigid (nacelle fixed). ``pitch_deg`` is fixed or a function of
-    time [s] -> [deg] (all blades). ``load_stations`` are the arcs [m] of the aerodynamic load
-    points (at the quarter chord, c2 frames); ``section_stations`` the arcs where sectional loads
+    time [s] -> [deg] (all blades; a controller's actuator, read at any time in the step).
+    ``load_stations`` are the arcs [m] of the aerodynamic load points (at the quarter chord, c2
+    frames); ``section_stations`` the arcs where sectional loads
     are recovered (force summation, about 1 ms per output; empty by default). ``threads`` is
     Exudyn's thread count (2 helps beam blades on 2 cores). ``spectral_radius`` is the
     generalized-alpha rho_inf: 0.6 damps the lightly damped 2.9 Hz edgewise blade mode enough
@@ -224,7 +225,8 @@ class TurbineModel(HawtChannels, SimulationModel):
         bopt = options.blade
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
             bopt = bopt.replace(reference_speed_rad_s=rotor.omega(self._rated_rpm))
-        pitch0 = np.radians(self._pitch(0.0))
+        self._pitch_built = self._pitch(0.0)      # a controller's pitch moves on from it
+        pitch0 = np.radians(self._pitch_built)
         self.blades, self.pitch_joints, self._root0 = [], [], []
         for k in range(self.n_blades):
             psi = np.radians(rotor.azimuth_deg) + 2 * np.pi * k / self.n_blades
@@ -275,7 +277,7 @@ class TurbineModel(HawtChannels, SimulationModel):
 
     def _pitch_offset(self, mbs, t, item, params):
         """Pitch bearing rotation about z_b relative to the built (t = 0) pitch: R_z(-d pitch)."""
-        d = np.radians(self._pitch(t) - self._pitch(0.0))
+        d = np.radians(self._pitch(t) - self._pitch_built)
         return [0.0, 0.0, 0.0, 0.0, 0.0, -d]
 
     def _out(self, node, kind):

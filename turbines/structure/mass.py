@@ -171,3 +171,25 @@ def rna_rigid_body(defn, azimuth: float = 0.0, pitch: float = 0.0) -> MassProper
                                                 pitch)
         parts.append(blade.transformed(r_ts @ r_sb, hub + r_ts @ o_sb))
     return MassProperties.total(parts)
+
+
+def rotor_inertia(defn) -> float:
+    """Inertia [kg m^2] of everything that turns with the rotor about the shaft axis: the
+    blades (rigid, at zero pitch), the shaft-frame rigid bodies except the generator stator, and
+    a geared generator seen through the gearbox (J_g N^2) unless it sits behind a flexible shaft
+    (then it is a separate inertia, :attr:`Drivetrain.rotor_side_generator_inertia_kgm2`)."""
+    lay = defn.layout
+    blade = blade_rigid_properties(defn.blade)
+    total = 0.0
+    for k in range(lay.blade_count):
+        r_sb, o_sb = frames.blade_root_in_shaft(2 * np.pi * k / lay.blade_count,
+                                                lay.hub_radius_m, np.radians(lay.cone_deg), 0.0)
+        total += blade.transformed(r_sb, o_sb).inertia_about()[0, 0]
+    for name, body in defn.rigid_bodies.items():
+        if body.frame == "shaft" and name != "generator_stator":
+            total += MassProperties(body.mass_kg, body.cg_m, body.inertia_kgm2
+                                    ).inertia_about()[0, 0]
+    dt = defn.drivetrain
+    if dt is not None and not dt.flexible:
+        total += dt.rotor_side_generator_inertia_kgm2
+    return float(total)

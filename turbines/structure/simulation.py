@@ -14,6 +14,8 @@ from collections.abc import Callable
 import exudyn as exu
 import pandas as pd
 
+from ..errors import RunError
+
 
 def output_steps(output_dt: float, h: float) -> int:
     """Steps per output record: the whole number of steps of ``h`` [s] nearest to
@@ -131,7 +133,7 @@ class SimulationModel:
         self._before_run()
         self.step_size = h
 
-        interrupted = []
+        interrupted, failed = [], []
 
         def prestep(mbs, t):
             try:
@@ -145,6 +147,9 @@ class SimulationModel:
                     self._next_out += dt_out
                     if progress is not None:
                         progress(t, end)
+            except RunError as exc:      # a component gave up: stop, keep the records
+                failed.append(f"failed at t = {t - h:.3f} s: {exc}")
+                return False
             except KeyboardInterrupt:
                 # Ctrl-C arrives here (Python runs only in this hook during the solve); Exudyn
                 # would turn the exception into an error of its own: stop the solve instead
@@ -159,8 +164,9 @@ class SimulationModel:
         try:
             exu.SolveDynamic(self.mbs, self.settings(h, end, start), updateInitialValues=True)
             self.step_size = 0.0
-            if interrupted:
-                self.status = f"interrupted at t = {interrupted[0]:.3f} s"
+            if interrupted or failed:
+                self.status = failed[0] if failed else \
+                    f"interrupted at t = {interrupted[0]:.3f} s"
                 return self.results()
             if on_step is not None:       # loads for the final state, then record it
                 on_step(self, self.time)
