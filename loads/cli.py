@@ -34,6 +34,7 @@ from .batch_dask import CLUSTERS, check_submit_host, job_cluster
 from .cases import load_cases
 from .cli_args import COUNT, NONNEG, POSITIVE, _number, _range, _writable_dir, _writable_file
 from .cli_import import add_import_parser
+from .cli_loads import add_loads_parser
 from .cli_vawt import _steady_vawt, _tables, _torque
 from .plots import campbell_plot, power_curve_plot
 from .progress import Bar, say
@@ -452,6 +453,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="Dask: workers write into --out directly (the same path on every "
                           "machine); default: results come back to this client")
     bat.set_defaults(func=_batch)
+    add_loads_parser(sub)
     formats = add_import_parser(sub)
     for command in [*sub.choices.values(), *formats]:
         command.add_argument("--quiet", action="store_true",
