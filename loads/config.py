@@ -349,19 +349,26 @@ HAWT_STEP_S = {"attached": 0.04, "fine": 0.02}
 def hawt_step_kind(config: RunConfig, definition=None) -> str:
     """'attached' or 'fine': which default step a HAWT case gets. Fine: no live BEM (the
     structure alone, unmeasured at 0.04 s), beam blades, a pitch series (manoeuvres), a parked
-    or standing rotor, or wind above the definition's rated speed at (near) fine pitch (the
-    blades stall)."""
+    or standing rotor, wind above the definition's rated speed at (near) fine pitch (the
+    blades stall), or with a controller above 80 % of rated wind or in a gust (the pitch loop
+    at work)."""
     d = config.drive
     if (config.aero.model != "bem" or config.structure.blade.model == "beam"
             or d.pitch_file is not None or d.mode == "parked"
             or d.speed_rpm == 0.0 or d.omega_rad_s == 0.0):
         return "fine"
     op = getattr(definition, "operation", None)
-    if op is not None and d.controller is None:     # a controller pitches out of stall
+    if op is not None:
         w = config.wind
         wind = max(w.speed_m_s, w.step_to_m_s or 0.0) if w.kind != "file" else w.speed_m_s
         fine_pitch = op.fine_pitch_deg if op.fine_pitch_deg is not None else 0.0
-        if wind > op.rated_wind_m_s and d.pitch_deg < fine_pitch + 2.0:
+        if d.controller is not None:
+            # the pitch loop working in turbulence: rotor-speed and tower-base std 3 % apart
+            # at 0.04 s against 0.02 s (18 m/s; 0.2 % at 8 m/s, docs/load-cases.md); gusts
+            # of 15 m/s and winds within 20 % of rated reach it too
+            if w.kind == "gust" or wind > 0.8 * op.rated_wind_m_s:
+                return "fine"
+        elif wind > op.rated_wind_m_s and d.pitch_deg < fine_pitch + 2.0:
             return "fine"
     return "attached"
 

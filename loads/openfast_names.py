@@ -3,9 +3,12 @@ post-process with OpenFAST tools (pCrunch, openfast_toolbox, MLife).
 
 Frames: flexrotor's blade-root frame (pitched; x_b towards the rotation, y_b downwind, z_b out
 along the pitch axis; :mod:`turbines.definition.frames`) is OpenFAST's b frame turned about z:
-x_b(OpenFAST) = y_b, y_b(OpenFAST) = -x_b (towards the trailing edge). The tower channels are
-in the global frame (x downwind, y to the left seen from upwind, z up), OpenFAST's t frame.
-Moments keep flexrotor's sign of the internal load.
+x_b(OpenFAST) = y_b, y_b(OpenFAST) = -x_b (towards the trailing edge). flexrotor's root
+moments are already named as OpenFAST's (docs/assembly.md): ``bladeRootBending_Mx`` is the
+in-plane moment (the component along y_b, OpenFAST's x_b) and ``bladeRootBending_My`` the
+out-of-plane one (the component along -x_b, OpenFAST's y_b); the root forces are components
+along flexrotor's own x_b and y_b and turn with the axes. The tower channels are in the global
+frame (x downwind, y to the left seen from upwind, z up), OpenFAST's t frame.
 """
 from __future__ import annotations
 
@@ -25,8 +28,8 @@ TABLE = (
     ("rotorThrust", "RotThrust", 1e-3, "kN"),
     ("hubWindSpeed", "Wind1VelX", 1.0, "m/s"),
     ("pitch_k", "BldPitchk", 180.0 / np.pi, "deg"),
-    ("bladeRootBending_My_k", "RootMxbk", 1e-3, "kN-m"),
-    ("bladeRootBending_Mx_k", "RootMybk", -1e-3, "kN-m"),
+    ("bladeRootBending_Mx_k", "RootMxbk", 1e-3, "kN-m"),
+    ("bladeRootBending_My_k", "RootMybk", 1e-3, "kN-m"),
     ("bladeRootTorsion_Mz_k", "RootMzbk", 1e-3, "kN-m"),
     ("bladeRootForce_Fy_k", "RootFxbk", 1e-3, "kN"),
     ("bladeRootForce_Fx_k", "RootFybk", -1e-3, "kN"),

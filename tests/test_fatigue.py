@@ -146,7 +146,7 @@ def test_flexrotor_post_openfast_names(results, capsys):
     data = json.loads(capsys.readouterr().out)
     case = data["cases"]["dlc12_wsp16_wdir000_s1"]
     assert case["RotSpeed"]["mean"] == pytest.approx(30 / np.pi)           # rpm
-    assert case["RootMyb1"]["max"] == pytest.approx(-(1e7 - 5e6) * 1e-3, rel=1e-6)   # kN m
+    assert case["RootMxb1"]["max"] == pytest.approx((1e7 + 5e6) * 1e-3, rel=1e-6)   # kN m
 
 
 @pytest.mark.parametrize("argv, option", [
@@ -169,7 +169,7 @@ def test_openfast_coned_root_moments_turn_with_pitch():
     df = pd.DataFrame({"pitch_1": [p], "bladeRootBending_Mx_1": [2e6],
                        "bladeRootBending_My_1": [1e6]})
     of = to_openfast(df, blades=1)
-    mx_b, my_b = 1e3, -2e3          # kN m: x_b(OF) = y_b, y_b(OF) = -x_b
+    mx_b, my_b = 2e3, 1e3           # kN m: in-plane Mx and out-of-plane My keep their names
     assert (of["RootMxb1"][0], of["RootMyb1"][0]) == pytest.approx((mx_b, my_b))
     assert of["RootMxc1"][0] == pytest.approx(np.cos(p) * mx_b + np.sin(p) * my_b)
     assert of["RootMyc1"][0] == pytest.approx(-np.sin(p) * mx_b + np.cos(p) * my_b)

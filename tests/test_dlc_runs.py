@@ -1,0 +1,118 @@
+"""Closed-loop turbulent load cases in the time domain (slow): the baseline controller on the
+IWT-7.5-164 in DLC 1.2 below and above rated against the steady operating curve, an idling
+rotor in the 50-year storm of DLC 6.1, and ROSCO's DISCON library holding the NREL 5 MW at
+rated speed. The 600 s versions of these runs are in docs/load-cases.md; here 300 s."""
+import importlib.util
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import REPO
+
+from aero.operating import operating_curve
+from loads.build import simulate
+from loads.cases import config_from_dict, expand_all
+from loads.cli import main
+from loads.config import ControllerConfig
+from loads.controller import cached_tuning
+from turbines import load_turbine
+
+pytestmark = pytest.mark.slow
+IWT = "iwt-7.5-164"
+WINDOW = 300.0
+
+
+def _dlc(case: str, wind: float, seed: int = 1001, duration: float = WINDOW, **base):
+    data = {"turbine": {"name": IWT}, "outputs": {"dt_s": 0.1}, **base,
+            "dlc": {"class": "IB", "cases": [case], "wind": [wind], "seeds": 1,
+                    "seed0": seed, "duration_s": duration}}
+    cases = [config_from_dict(d, "test") for d in expand_all(data, "test")]
+    return cases[0]
+
+
+def _window(df, cfg):
+    return df[df["time"] >= cfg.outputs.stats_from_s]
+
+
+@pytest.mark.parametrize("wind", [8.0, 18.0])
+def test_dlc12_on_the_steady_curve(wind):
+    """Mean electrical power against the steady curve at the run's mean hub wind: within
+    3 % below rated; above rated within 1 % of rated power, with the pitch working and the
+    speed within +-10 % of rated."""
+    cfg = _dlc("1.2", wind)
+    df = simulate(cfg)
+    assert df.attrs["status"] == "completed"
+    d = _window(df, cfg)
+    defn = load_turbine(IWT)
+    op = defn.operation
+    w_rated = op.rated_rotor_speed_rpm * np.pi / 30
+    v = float(d["hubWindSpeed"].mean())
+    if wind < op.rated_wind_m_s:
+        steady = operating_curve(defn, [v])[0][0]["electrical_power_W"]
+        assert d["electricalPower"].mean() == pytest.approx(steady, rel=0.03)
+        assert d["controlRegion"].isin([2.0, 2.5]).mean() > 0.9
+    else:
+        assert d["electricalPower"].mean() == pytest.approx(op.rated_power_w, rel=0.01)
+        assert np.degrees(d["pitch_1"].std()) > 0.5                       # the pitch works
+        tu = cached_tuning(IWT, None, ControllerConfig())
+        assert np.degrees(d["pitch_1"].min()) >= tu.fine_pitch_deg - 0.5
+        assert d["rotorSpeed"].max() < 1.1 * w_rated
+        assert d["rotorSpeed"].min() > 0.9 * w_rated
+
+
+def test_dlc61_idling_rotor_does_not_run_away():
+    cfg = _dlc("6.1", 50.0, duration=120.0)
+    df = simulate(cfg)
+    assert df.attrs["status"] == "completed"
+    d = _window(df, cfg)
+    assert d["hubWindSpeed"].mean() == pytest.approx(50.0, rel=0.05)
+    assert np.degrees(d["pitch_1"]).min() == pytest.approx(90.0, abs=1e-6)
+    # feathered and without generator torque the rotor idles: far below 1 rpm
+    assert d["rotorSpeed"].abs().max() < 0.1
+
+
+def _rosco_library(tmp_path_factory):
+    """ROSCO's libdiscon from the ``rosco`` wheel: installed, or installed here without its
+    dependencies into a scratch folder (the wheel exists for some Python versions only)."""
+    from loads.discon import rosco_library
+    lib = rosco_library()
+    if lib is not None:
+        return lib
+    target = tmp_path_factory.mktemp("rosco")
+    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
+                        "--target", str(target), "rosco==2.10.6"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip("the rosco wheel is not installable here (Python "
+                    f"{sys.version_info.major}.{sys.version_info.minor}): "
+                    + (r.stderr.strip().splitlines() or ["pip failed"])[-1])
+    sys.path.insert(0, str(target))
+    importlib.invalidate_caches()
+    lib = rosco_library()
+    if lib is None:
+        pytest.skip("the rosco wheel installed without a libdiscon")
+    return lib
+
+
+def test_rosco_holds_rated_speed_in_turbulent_wind(tmp_path_factory, capfd):
+    lib = _rosco_library(tmp_path_factory)
+    out = tmp_path_factory.mktemp("nrel5mw")
+    deck = REPO / "tests" / "data" / "nrel5mw-openfast"
+    assert main(["import", "openfast", str(deck / "Main_Onshore.fst"), "--out", str(out),
+                 "--name", "nrel-5mw", "--discon", str(deck / "5MW_Baseline" / "DISCON.IN"),
+                 "--quiet"]) == 0
+    cfg = _dlc("1.2", 18.0, duration=150.0, turbine={"name": str(out)},
+               structure={"blade": {"model": "rigid"}, "tower": {"model": "rigid"}},
+               drive={"control": {"library": str(lib), "parameter_file": str(
+                   REPO / "tests" / "data" / "rosco" / "DISCON_NREL5MW.IN")}})
+    cfg = cfg.replace(drive=cfg.drive.replace(controller="discon"))
+    df = simulate(cfg)
+    capfd.readouterr()                                 # ROSCO's banner on stdout
+    assert df.attrs["status"] == "completed"
+    d = _window(df, cfg)
+    rated = load_turbine(out).operation.rated_rotor_speed_rpm * np.pi / 30
+    assert d["rotorSpeed"].max() < 1.1 * rated and d["rotorSpeed"].min() > 0.9 * rated
+    assert d["rotorSpeed"].mean() == pytest.approx(rated, rel=0.02)
+    assert np.degrees(d["pitch_1"].std()) > 0.5                           # ROSCO pitches
+    assert d["electricalPower"].mean() == pytest.approx(5e6, rel=0.03)
