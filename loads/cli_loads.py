@@ -76,9 +76,19 @@ def _wohler(text: str | None) -> dict:
 
 
 def _post(args) -> int:
+    weibull = None
+    if args.weibull is not None:
+        try:
+            k, a = (float(x) for x in args.weibull.split(","))
+        except ValueError:
+            k = a = np.nan
+        if not (np.isfinite(k) and np.isfinite(a) and k > 0 and a > 0):
+            raise DefinitionError("expected K,SCALE (shape > 0, scale [m/s] > 0), e.g. 2,8.5",
+                                  None, "--weibull", args.weibull)
+        weibull = (k, a)
     res = post_results(args.results, f_eq=args.feq, wohler=_wohler(args.wohler),
                        channels=[c for c in (args.channels or "").split(",") if c] or None,
-                       openfast_names=args.openfast_names)
+                       openfast_names=args.openfast_names, weibull=weibull)
     files = write_post(res, args.results)
     data = res.as_json()
     if not args.delta:
@@ -141,6 +151,8 @@ def add_loads_parser(sub) -> None:
     p.add_argument("--feq", type=POSITIVE, default=1.0, help="DEL equivalent frequency [Hz]")
     p.add_argument("--wohler", help="Woehler exponents CHANNEL=M,... (patterns allowed; "
                                     "defaults: blades 10, steel 4)")
+    p.add_argument("--weibull", help="site wind distribution for the lifetime DELs: K,SCALE "
+                                     "(default: the class's Rayleigh, mean 0.2 V_ref)")
     p.add_argument("--channels", help="channels to post-process, comma separated")
     p.add_argument("--openfast-names", action="store_true",
                    help="report channels by their OpenFAST names and units")

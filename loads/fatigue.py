@@ -60,28 +60,42 @@ def damage_equivalent_load(x, m: float, duration: float, f_eq: float = 1.0) -> f
     return (damage_rate(x, m) / (f_eq * duration)) ** (1.0 / m)
 
 
-def rayleigh_bin_probabilities(winds, v_ave: float) -> np.ndarray:
-    """Probability of each hub wind bin (centred on ``winds`` [m/s], edges at the midpoints,
-    the outer bins as wide as their neighbours) for the Rayleigh distribution of mean
-    ``v_ave`` [m/s], IEC 61400-1 6.3.2.1: P(V) = 1 - exp(-pi (V / (2 V_ave))^2)."""
+def _bin_edges(winds) -> np.ndarray:
+    """Edges of bins centred on the sorted ``winds`` [m/s]: the midpoints, the outer bins as
+    wide as their neighbours (not below zero)."""
     v = np.sort(np.asarray(winds, float))
-    if len(v) == 1:
-        return np.array([1.0])
     mid = 0.5 * (v[1:] + v[:-1])
-    edges = np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
-    edges = np.maximum(edges, 0.0)
-    cdf = 1 - np.exp(-np.pi * (edges / (2 * v_ave)) ** 2)
-    return np.diff(cdf)
+    return np.maximum(np.concatenate([[v[0] - (mid[0] - v[0])], mid,
+                                      [v[-1] + (v[-1] - mid[-1])]]), 0.0)
 
 
-def lifetime_del(rates: pd.DataFrame, v_ave: float, m: float, f_eq: float = 1.0) -> float:
+def weibull_bin_probabilities(winds, k: float, scale: float) -> np.ndarray:
+    """Probability of each hub wind bin (centred on ``winds`` [m/s], :func:`_bin_edges`) for
+    the Weibull distribution P(V) = 1 - exp(-(V / scale)^k), shape ``k`` [-], ``scale``
+    [m/s]."""
+    if len(np.atleast_1d(winds)) == 1:
+        return np.array([1.0])
+    return np.diff(1 - np.exp(-(_bin_edges(winds) / scale) ** k))
+
+
+def rayleigh_bin_probabilities(winds, v_ave: float) -> np.ndarray:
+    """:func:`weibull_bin_probabilities` of the IEC's Rayleigh distribution of mean ``v_ave``
+    [m/s] (6.3.2.1): P(V) = 1 - exp(-pi (V / (2 V_ave))^2), i.e. k = 2, scale 2 V_ave / sqrt(pi)."""
+    return weibull_bin_probabilities(winds, 2.0, 2 * v_ave / np.sqrt(np.pi))
+
+
+def lifetime_del(rates: pd.DataFrame, v_ave: float, m: float, f_eq: float = 1.0,
+                 weibull: tuple[float, float] | None = None) -> float:
     """The lifetime DEL [channel unit] at ``f_eq`` from per-case damage rates: ``rates`` has
     columns wind_m_s and rate (sum S^m per second of the case). The seeds of a wind bin are
-    averaged; the bins are weighted by their Rayleigh probability (the time the turbine
-    spends there); the DEL is that of the lifetime's damage over f_eq x lifetime cycles, so it
-    does not depend on the lifetime's length."""
+    averaged; the bins are weighted by their probability (the time the turbine spends there):
+    Rayleigh with mean ``v_ave`` [m/s], or ``weibull`` (k, scale [m/s]) for a site; the DEL
+    is that of the lifetime's damage over f_eq x lifetime cycles, so it does not depend on the
+    lifetime's length."""
     per_bin = rates.groupby("wind_m_s")["rate"].mean()
-    p = rayleigh_bin_probabilities(per_bin.index.to_numpy(float), v_ave)
+    v = per_bin.index.to_numpy(float)
+    p = weibull_bin_probabilities(v, *weibull) if weibull else \
+        rayleigh_bin_probabilities(v, v_ave)
     return float((np.sum(p * per_bin.to_numpy(float)) / f_eq) ** (1.0 / m))
 
 

@@ -72,11 +72,13 @@ def case_folders(results) -> list[Path]:
 
 
 def post_results(results, f_eq: float = 1.0, wohler: dict | None = None,
-                 channels=None, openfast_names: bool = False) -> PostResult:
+                 channels=None, openfast_names: bool = False,
+                 weibull: tuple[float, float] | None = None) -> PostResult:
     """Statistics, DELs at ``f_eq`` [Hz] (Woehler exponents :data:`loads.fatigue.WOHLER`,
     ``wohler`` overrides by name or pattern), lifetime DELs and extremes of every completed
     case under ``results``; ``channels`` limits the channels; ``openfast_names`` reports them
-    by their OpenFAST names and units."""
+    by their OpenFAST names and units; ``weibull`` (k, scale [m/s]) weights the lifetime
+    with a site's distribution instead of the class's Rayleigh."""
     if not f_eq > 0:
         raise DefinitionError("must be > 0", None, "--feq", f_eq)
     rows, skipped = [], {}
@@ -121,10 +123,10 @@ def post_results(results, f_eq: float = 1.0, wohler: dict | None = None,
     stats = pd.DataFrame(rows)
     if stats.empty:
         raise DefinitionError("no completed case to post-process", str(results))
-    return PostResult(stats, _lifetime(stats, f_eq), _extremes(stats), skipped)
+    return PostResult(stats, _lifetime(stats, f_eq, weibull), _extremes(stats), skipped)
 
 
-def _lifetime(stats: pd.DataFrame, f_eq: float) -> pd.DataFrame:
+def _lifetime(stats: pd.DataFrame, f_eq: float, weibull=None) -> pd.DataFrame:
     """Lifetime DELs from the fatigue DLCs (1.2 for the operating bins; 6.4 for the bins above
     the highest operating one); the Rayleigh mean is 0.2 V_ref of the cases' class."""
     fat = stats[stats["dlc"].isin(FATIGUE_DLCS) & stats["wohler_m"].notna()]

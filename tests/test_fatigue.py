@@ -66,6 +66,17 @@ def test_rayleigh_bins_by_hand():
         (p[0] * 2.0e3 + p[1] * 5.0e3) ** 0.25, rel=1e-12)
 
 
+def test_weibull_bins_and_a_site_distribution():
+    from loads.fatigue import weibull_bin_probabilities
+    F = lambda v: 1 - np.exp(-(v / 9.0) ** 2.4)   # noqa: E731
+    np.testing.assert_allclose(weibull_bin_probabilities([6.0, 10.0], 2.4, 9.0),
+                               [F(8) - F(4), F(12) - F(8)], rtol=1e-12)
+    rates = pd.DataFrame({"wind_m_s": [6.0, 10.0], "rate": [1.0, 4.0]})
+    p = weibull_bin_probabilities([6.0, 10.0], 2.4, 9.0)
+    assert lifetime_del(rates, 10.0, 4.0, weibull=(2.4, 9.0)) == pytest.approx(
+        (p[0] + 4 * p[1]) ** 0.25, rel=1e-12)
+
+
 def test_wohler_exponents_by_channel():
     assert wohler_exponent("bladeRootBending_Mx_1") == 10.0
     assert wohler_exponent("towerBottom_bendingMoment_My") == 4.0
@@ -153,6 +164,7 @@ def test_flexrotor_post_openfast_names(results, capsys):
     (["post", "/nonexistent/folder"], "/nonexistent/folder"),
     (["post", ".", "--feq", "0"], "--feq"),
     (["post", ".", "--wohler", "bladeRoot*=x"], "--wohler"),
+    (["post", ".", "--weibull", "2"], "--weibull"),
 ])
 def test_flexrotor_post_bad_input_is_one_line(capsys, argv, option):
     try:
