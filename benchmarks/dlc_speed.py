@@ -42,7 +42,7 @@ def run(wind: float, duration: float) -> dict:
     cfg = case(wind, duration)
     h = default_time_step(cfg, "hawt", defn)
     t0 = time.perf_counter()
-    field = turbulent_field(cfg, defn.layout.hub_height_m, 164.0)
+    field = turbulent_field(cfg, defn.layout.hub_height_m, defn.rotor_diameter_m)
     gen = time.perf_counter() - t0
     # the coupled case (build generates its own field again, before the clock starts)
     model, loop = build(cfg, defn)

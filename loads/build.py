@@ -42,13 +42,15 @@ def series(path, column):
     return df["time_s"].to_numpy(float), df[column].to_numpy(float)
 
 
-def build_controller(config, defn) -> tuple[Controller, float]:
+def build_controller(config, defn, mean_wind: float | None = None
+                     ) -> tuple[Controller, float]:
     """The controller of ``config`` (a :class:`~loads.config.RunConfig` with
     ``drive.controller``) for ``defn``, and the rotor speed [rad/s] to start at: the
-    configured one, else the steady curve's at the mean hub wind (the pitch starts there too)."""
+    configured one, else the steady curve's at the mean hub wind (``mean_wind`` [m/s], default
+    the configured speed; the pitch starts there too)."""
     d = config.drive
     tuning = cached_tuning(config.turbine.name, config.turbine.variant, d.control)
-    omega0, pitch0 = tuning.initial(config.wind.speed_m_s)
+    omega0, pitch0 = tuning.initial(config.wind.speed_m_s if mean_wind is None else mean_wind)
     if d.speed_rpm is not None or d.omega_rad_s is not None:
         omega0 = d.speed(defn.operation.rated_rotor_speed_rpm)
     if d.controller == "discon":
@@ -64,18 +66,21 @@ def build_hawt(config: RunConfig, defn):
     if d.pitch_file is not None:
         t, p = series(d.pitch_file, "pitch_deg")
         pitch = lambda x: float(np.interp(x, t, p))  # noqa: E731
+    a = config.aero
+    wind = None
+    if a.model != "none":       # the wind first: a controller starts at its mean speed
+        wind = wind_field(config, defn.layout.hub_height_m, defn.rotor_diameter_m)
     if d.controller is not None:
-        controller, omega0 = build_controller(config, defn)
+        mean = wind.field.mean_speed if wind is not None and wind.field is not None else None
+        controller, omega0 = build_controller(config, defn, mean)
         pitch, d = controller.pitch_deg, d.replace(speed_rpm=None, omega_rad_s=omega0)
     model = TurbineModel(defn, TurbineOptions(
         blade=s.blade, tower=None if s.tower.model == "rigid" else s.tower, gravity=s.gravity,
         pitch_deg=pitch, spectral_radius=s.spectral_radius, threads=s.threads or 2,
         rotor=d))
-    a = config.aero
     if a.model == "none":
         return model, None if controller is None else ControlLoop(controller)
     rotor = RotorGeometry.from_turbine(defn, arcs=model.load_stations.arc)
-    wind = wind_field(config, defn.layout.hub_height_m, 2 * rotor.tip_radius)
     coupling = AeroCoupling(model, UnsteadyBEM(rotor, a.inflow, a.bem,
                                                dynamic_stall=a.dynamic_stall,
                                                unsteady=a.unsteady), wind,

@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 import os
 from dataclasses import dataclass
 from functools import lru_cache
@@ -187,18 +188,22 @@ class PitchActuator:
     def __init__(self, pitch_deg: float, omega: float, zeta: float = 0.7):
         self.omega, self.zeta = float(omega), float(zeta)
         self.t0, self.p0, self.v0, self.cmd = 0.0, float(pitch_deg), 0.0, float(pitch_deg)
+        self._last = None
 
     def state(self, t: float) -> tuple[float, float]:
         """(pitch [deg], pitch rate [deg/s]) at ``t`` [s] (held before the last command)."""
+        if self._last is not None and self._last[0] == t:   # every blade's bearing asks
+            return self._last[1]
         tau = max(t - self.t0, 0.0)
         w, z = self.omega, self.zeta
-        wd = w * np.sqrt(1.0 - z * z)
+        wd = w * math.sqrt(1.0 - z * z)
         x0 = self.p0 - self.cmd
         b = (self.v0 + z * w * x0) / wd
-        e, c, s = np.exp(-z * w * tau), np.cos(wd * tau), np.sin(wd * tau)
+        e, c, s = math.exp(-z * w * tau), math.cos(wd * tau), math.sin(wd * tau)
         x = e * (x0 * c + b * s)
         v = e * ((b * wd - z * w * x0) * c - (x0 * wd + z * w * b) * s)
-        return self.cmd + float(x), float(v)
+        self._last = (t, (self.cmd + x, v))
+        return self._last[1]
 
     def __call__(self, t: float) -> float:
         return self.state(t)[0]
@@ -206,6 +211,7 @@ class PitchActuator:
     def command(self, t: float, pitch_deg: float) -> None:
         self.p0, self.v0 = self.state(t)
         self.t0, self.cmd = float(t), float(pitch_deg)
+        self._last = None
 
 
 class Controller:

@@ -114,6 +114,9 @@ DLC_SAFETY = {k: (1.25 if k == "1.1" else SAFETY[d.category]) for k, d in DLCS.i
 
 #: run time kept out of the statistics at the start of each case [s] (start-up transient)
 TRANSIENT_S = 30.0
+#: channel interval of a load case [s] (12.5 Hz, a whole number of 0.04 and 0.02 s steps; a
+#: record costs about as much as a structural step, docs/speed.md)
+OUTPUT_DT_S = 0.08
 
 
 def _winds(dlc: DLC, spec: Mapping, op, v_ref: float) -> list[float]:
@@ -218,6 +221,7 @@ def _case(base, d: DLC, v: float, yaw: float, seed, tclass: str, controller) -> 
         case["seed"] = seed
     outputs = dict(case.get("outputs") or {})
     outputs.setdefault("stats_from_s", TRANSIENT_S)
+    outputs.setdefault("dt_s", OUTPUT_DT_S)
     case["outputs"] = outputs
     case["dlc"] = d.name
     return case

@@ -99,39 +99,64 @@ class FullField:
         return (self.velocity.shape[0] - (0 if self.periodic else 1)) * self.dt
 
     def _axis(self, grid: np.ndarray, x: np.ndarray):
-        i = np.clip(np.searchsorted(grid, x) - 1, 0, len(grid) - 2)
-        w = np.clip((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0, 1.0)
-        return i, w
+        """Cell index and weight along a grid axis (uniform grids by arithmetic)."""
+        n = len(grid)
+        d = (grid[-1] - grid[0]) / (n - 1)
+        uniform = self.__dict__.get("_uniform", {})
+        if id(grid) not in uniform:
+            uniform[id(grid)] = bool(np.allclose(np.diff(grid), d, rtol=1e-9, atol=0.0))
+            object.__setattr__(self, "_uniform", uniform)
+        if uniform[id(grid)]:
+            u = (x - grid[0]) / d
+            i = np.clip(np.floor(u).astype(np.intp), 0, n - 2)
+            return i, np.clip(u - i, 0.0, 1.0)
+        i = np.clip(np.searchsorted(grid, x) - 1, 0, n - 2)
+        return i, np.clip((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0, 1.0)
 
     def at(self, position: np.ndarray, t: float) -> np.ndarray:
         """Velocity [m/s] at global positions (..., 3) [m] and time ``t`` [s]: linear in
-        time, bilinear over the grid (points outside it take the edge's values)."""
+        time, bilinear over the grid (points outside it take the edge's values); the eight
+        neighbours of every point gathered in one indexing of the flattened field."""
         p = np.asarray(position, float)
         shape = p.shape[:-1]
         p = p.reshape(-1, 3)
-        nt = self.velocity.shape[0]
+        nt, ny, nz, _ = self.velocity.shape
         s = (t - (p[:, 0] - self.x_ref) / self.mean_speed) / self.dt
         if self.periodic:
             s = np.mod(s, nt)
-            i0 = np.floor(s).astype(int) % nt
+            i0 = np.floor(s).astype(np.intp) % nt
             i1, wt = (i0 + 1) % nt, s - np.floor(s)
         else:
             s = np.clip(s, 0.0, nt - 1.0)
-            i0 = np.minimum(np.floor(s).astype(int), nt - 2)
+            i0 = np.minimum(np.floor(s).astype(np.intp), nt - 2)
             i1, wt = i0 + 1, s - i0
         iy, wy = self._axis(self.y, p[:, 1])
         iz, wz = self._axis(self.z, p[:, 2])
-        V = self.velocity
-        out = np.zeros((len(p), 3))
-        for it, ft in ((i0, 1 - wt), (i1, wt)):
-            for dy, fy in ((0, 1 - wy), (1, wy)):
-                for dz, fz in ((0, 1 - wz), (1, wz)):
-                    out += (ft * fy * fz)[:, None] * V[it, iy + dy, iz + dz]
+        cell = iy * nz + iz                                   # (n,) lower corner in a plane
+        corner = np.array([0, 1, nz, nz + 1])                 # +z, +y, +y+z
+        idx = np.concatenate([(i0 * ny * nz + cell)[:, None] + corner,
+                              (i1 * ny * nz + cell)[:, None] + corner], 1)     # (n, 8)
+        wyz = np.stack([(1 - wy) * (1 - wz), (1 - wy) * wz, wy * (1 - wz), wy * wz], 1)
+        w = np.concatenate([(1 - wt)[:, None] * wyz, wt[:, None] * wyz], 1)
+        out = np.einsum("nk,nkc->nc", w, self._flat[idx])
         return out.reshape(*shape, 3)
+
+    @property
+    def _flat(self) -> np.ndarray:
+        flat = self.__dict__.get("_flat_cache")
+        if flat is None:
+            flat = self.velocity.reshape(-1, 3)
+            object.__setattr__(self, "_flat_cache", flat)
+        return flat
 
     def hub_speed(self, t: float) -> float:
         """Longitudinal wind [m/s] at the hub point (x_ref, 0, hub height)."""
-        return float(self.at(np.array([self.x_ref, 0.0, self.hub_height]), t)[0])
+        last = self.__dict__.get("_hub_last")
+        if last is not None and last[0] == t:        # the coupling, controller and channels
+            return last[1]
+        v = float(self.at(np.array([self.x_ref, 0.0, self.hub_height]), t)[0])
+        object.__setattr__(self, "_hub_last", (t, v))
+        return v
 
 
 # ---------------------------------------------------------------------------- TurbSim .bts

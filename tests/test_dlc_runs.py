@@ -24,7 +24,7 @@ WINDOW = 300.0
 
 
 def _dlc(case: str, wind: float, seed: int = 1001, duration: float = WINDOW, **base):
-    data = {"turbine": {"name": IWT}, "outputs": {"dt_s": 0.1}, **base,
+    data = {"turbine": {"name": IWT}, **base,
             "dlc": {"class": "IB", "cases": [case], "wind": [wind], "seeds": 1,
                     "seed0": seed, "duration_s": duration}}
     cases = [config_from_dict(d, "test") for d in expand_all(data, "test")]
