@@ -115,8 +115,10 @@ class ControllerConfig(Config):
     actuator_frequency_hz: float = option(1.0, gt=0.0, unit="Hz",
                                           doc="pitch actuator: second-order natural frequency")
     actuator_damping: float = option(0.7, gt=0.0, lt=1.0, doc="pitch actuator damping ratio")
-    above_rated: str = option("power", choices=("power", "torque"),
-                              doc="generator torque above rated: constant power or torque")
+    above_rated: str = option("torque", choices=("torque", "power"),
+                              doc="generator torque above rated: constant torque or power "
+                                  "(constant power limit-cycled the flexible IWT at 18 m/s, "
+                                  "docs/load-cases.md)")
     transition_slip: float = option(0.1, gt=0.0, lt=1.0,
                                     doc="region 2.5: the torque line reaches rated torque at "
                                         "99 % of rated speed from zero at rated / (1 + slip)")

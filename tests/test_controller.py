@@ -50,9 +50,14 @@ def test_torque_law_regions_and_limits(tuning):
     # region 2.5 reaches rated torque at 99 % rated speed
     assert c.torque_law(0.99 * tu.omega_rated - 1e-12, tu.fine_pitch_deg) == pytest.approx(
         tu.rated_torque, rel=1e-9)
-    # region 3, constant power: efficiency x torque x speed = rated power
+    # region 3, constant torque (the default): rated torque at any speed
+    for w in (0.9 * tu.omega_rated, tu.omega_rated, 1.1 * tu.omega_rated):
+        assert c.torque_law(w, tu.fine_pitch_deg + 5) == tu.rated_torque
+    # constant power: efficiency x torque x speed = rated power
+    cp = BaselineController(tuning, ControllerConfig(above_rated="power"), tu.omega_rated,
+                            tu.fine_pitch_deg)
     for w in (tu.omega_rated, 1.1 * tu.omega_rated):
-        assert tu.efficiency * c.torque_law(w, tu.fine_pitch_deg + 5) * w == pytest.approx(
+        assert tu.efficiency * cp.torque_law(w, tu.fine_pitch_deg + 5) * w == pytest.approx(
             tu.rated_power_w, rel=1e-12)
     # rated torque from the definition: P / (eta omega)
     op = load_turbine(IWT).operation
