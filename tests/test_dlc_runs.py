@@ -1,7 +1,7 @@
 """Closed-loop turbulent load cases in the time domain (slow): the baseline controller on the
 IWT-7.5-164 in DLC 1.2 below and above rated against the steady operating curve, an idling
 rotor in the 50-year storm of DLC 6.1, and ROSCO's DISCON library holding the NREL 5 MW at
-rated speed. The 600 s versions of these runs are in docs/load-cases.md; here 300 s."""
+rated speed. The whole DLC 1.2 series is in docs/load-cases.md."""
 import importlib.util
 import subprocess
 import sys
@@ -11,7 +11,7 @@ import pytest
 from conftest import REPO
 
 from aero.operating import operating_curve
-from loads.build import simulate
+from loads.build import simulate, turbulent_field
 from loads.cases import config_from_dict, expand_all
 from loads.cli import main
 from loads.config import ControllerConfig
@@ -35,30 +35,52 @@ def _window(df, cfg):
     return df[df["time"] >= cfg.outputs.stats_from_s]
 
 
-@pytest.mark.parametrize("wind", [8.0, 18.0])
-def test_dlc12_on_the_steady_curve(wind):
-    """Mean electrical power against the steady curve at the run's mean hub wind: within
-    3 % below rated; above rated within 1 % of rated power, with the pitch working and the
-    speed within +-10 % of rated."""
-    cfg = _dlc("1.2", wind)
+def _disc_wind(cfg, defn, t0: float, t1: float) -> np.ndarray:
+    """The rotor-disc average of the longitudinal wind of the case's field, per time sample
+    in [t0, t1) [s]."""
+    f = turbulent_field(cfg, defn.layout.hub_height_m, defn.rotor_diameter_m)
+    Y, Z = np.meshgrid(f.y, f.z - defn.layout.hub_height_m, indexing="ij")
+    disc = Y**2 + Z**2 <= (defn.rotor_diameter_m / 2) ** 2
+    t = np.arange(f.velocity.shape[0]) * f.dt
+    sel = (t >= t0) & (t < t1)
+    return f.velocity[sel][:, disc, 0].mean(axis=1)
+
+
+def test_dlc12_below_rated_on_the_steady_curve():
+    """8 m/s, 600 s: the mean electrical power within 3 % of the steady curve at the mean
+    wind, and within 3 % of the quasi-steady expectation (the steady curve's power averaged
+    over the rotor-disc wind series, which carries turbulence's cubic gain); the torque law
+    keeps the rotor in regions 2 and 2.5."""
+    cfg = _dlc("1.2", 8.0, duration=600.0)
     df = simulate(cfg)
     assert df.attrs["status"] == "completed"
     d = _window(df, cfg)
     defn = load_turbine(IWT)
-    op = defn.operation
+    points, _ = operating_curve(defn, np.arange(3.0, 12.01, 0.25))
+    v = np.array([p["wind_speed_m_s"] for p in points])
+    P = np.array([p["electrical_power_W"] for p in points])
+    mean = d["electricalPower"].mean()
+    assert mean == pytest.approx(np.interp(8.0, v, P), rel=0.03)
+    disc = _disc_wind(cfg, defn, cfg.outputs.stats_from_s, cfg.duration_s)
+    assert mean == pytest.approx(np.interp(disc, v, P).mean(), rel=0.03)
+    assert d["controlRegion"].isin([2.0, 2.5]).mean() > 0.95
+
+
+def test_dlc12_above_rated_holds_rated_power():
+    """18 m/s: the mean electrical power within 1 % of rated, the pitch working, the speed
+    within +-10 % of rated."""
+    cfg = _dlc("1.2", 18.0)
+    df = simulate(cfg)
+    assert df.attrs["status"] == "completed"
+    d = _window(df, cfg)
+    op = load_turbine(IWT).operation
     w_rated = op.rated_rotor_speed_rpm * np.pi / 30
-    v = float(d["hubWindSpeed"].mean())
-    if wind < op.rated_wind_m_s:
-        steady = operating_curve(defn, [v])[0][0]["electrical_power_W"]
-        assert d["electricalPower"].mean() == pytest.approx(steady, rel=0.03)
-        assert d["controlRegion"].isin([2.0, 2.5]).mean() > 0.9
-    else:
-        assert d["electricalPower"].mean() == pytest.approx(op.rated_power_w, rel=0.01)
-        assert np.degrees(d["pitch_1"].std()) > 0.5                       # the pitch works
-        tu = cached_tuning(IWT, None, ControllerConfig())
-        assert np.degrees(d["pitch_1"].min()) >= tu.fine_pitch_deg - 0.5
-        assert d["rotorSpeed"].max() < 1.1 * w_rated
-        assert d["rotorSpeed"].min() > 0.9 * w_rated
+    assert d["electricalPower"].mean() == pytest.approx(op.rated_power_w, rel=0.01)
+    assert np.degrees(d["pitch_1"].std()) > 0.5                       # the pitch works
+    tu = cached_tuning(IWT, None, ControllerConfig())
+    assert np.degrees(d["pitch_1"].min()) >= tu.fine_pitch_deg - 0.5
+    assert d["rotorSpeed"].max() < 1.1 * w_rated
+    assert d["rotorSpeed"].min() > 0.9 * w_rated
 
 
 def test_dlc61_idling_rotor_does_not_run_away():

@@ -119,3 +119,29 @@ def test_progress_reaches_the_end():
     seen = []
     m.run(0.4, h=0.02, output_dt=0.1, progress=lambda t, end: seen.append(t / end))
     assert seen[-1] == pytest.approx(1.0) and seen[0] < 0.5
+
+
+def test_long_fine_step_runs_take_exactly_their_steps():
+    """With adaptive stepping Exudyn's accumulated time falls short of a 450 s end at 0.02 s by
+    round-off and takes one more step of ~1e-9 s (garbage accelerations in the final record);
+    the model's settings fix the step count."""
+    import types
+
+    import exudyn as exu
+    import exudyn.itemInterface as eii
+
+    from turbines.structure.simulation import SimulationModel
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    n = mbs.AddNode(eii.Point(referenceCoordinates=[0.0, 0.0, 0.0]))
+    mbs.AddObject(eii.MassPoint(mass=1.0, nodeNumber=n))
+    mbs.Assemble()
+    owner = types.SimpleNamespace(spectral_radius=0.6, threads=1, solver_options=None)
+    settings = SimulationModel.settings(owner, 0.02, 450.0)
+    exu.config.printToConsole = False
+    try:
+        exu.SolveDynamic(mbs, settings)
+    finally:
+        exu.config.printToConsole = True
+    assert mbs.sys["dynamicSolver"].it.currentStepIndex - 1 == 22500
+    assert mbs.systemData.GetTime() == pytest.approx(450.0, abs=1e-9)

@@ -59,6 +59,11 @@ class SimulationModel:
         ti = s.timeIntegration
         ti.startTime, ti.endTime = start, end
         ti.numberOfSteps = max(1, int(round((end - start) / h)))
+        # fixed steps: with adaptive stepping Exudyn's accumulated time can fall short of the
+        # end by round-off and take one more step of ~1e-9 s, whose accelerations (and every
+        # load recovered from them) are garbage (measured: 630 s at 0.02 s, root moment 1e15
+        # N m in the final record)
+        ti.adaptiveStep = False
         ti.generalizedAlpha.spectralRadius = self.spectral_radius
         ti.newton.useModifiedNewton = True
         ti.newton.relativeTolerance = 1e-6
