@@ -106,9 +106,11 @@ class ControllerConfig(Config):
     speed_filter_hz: float = option(0.25, gt=0.0, unit="Hz",
                                     doc="corner of the first-order low-pass on the measured "
                                         "generator speed")
-    pitch_frequency_rad_s: float = option(0.6, gt=0.0, unit="rad/s",
+    pitch_frequency_rad_s: float = option(0.3, gt=0.0, unit="rad/s",
                                           doc="natural frequency of the closed speed loop "
-                                              "above rated (gain scheduling target)")
+                                              "above rated (gain scheduling target; 0.6, "
+                                              "Jonkman's 5 MW value, limit-cycled the "
+                                              "flexible IWT-7.5-164 at 14-16 m/s)")
     pitch_damping: float = option(0.7, gt=0.0, doc="damping ratio of the closed speed loop")
     max_pitch_rate_deg_s: float = option(8.0, gt=0.0, unit="deg/s", doc="pitch rate limit")
     max_pitch_deg: float = option(90.0, le=90.0, unit="deg", doc="pitch range top")
