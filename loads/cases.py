@@ -111,17 +111,22 @@ def expand_all(data: Mapping, source: str, folder: Path | None = None) -> list[d
     return out
 
 
-def config_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = None
-                     ) -> RunConfig:
+def config_from_dict(data: Mapping, source: str = "<dict>", folder: Path | None = None,
+                     definitions: dict | None = None) -> RunConfig:
     """Validate one (already swept) case mapping against the tree and its turbine; relative
-    paths are taken from ``folder``."""
+    paths are taken from ``folder``; ``definitions`` keeps the loaded turbine definitions
+    between the cases of one file (a DLC matrix has hundreds of cases of one turbine)."""
     data = dict(data)
     if isinstance(data.get("turbine"), str):        # shorthand: turbine: NAME
         data["turbine"] = {"name": data["turbine"]}
     try:
         config = RunConfig.from_dict(data)
         config = resolve_paths(config, Path(folder or "."), source)
-        defn = load_turbine(config.turbine.name, config.turbine.variant)
+        key = (config.turbine.name, config.turbine.variant)
+        defns = {} if definitions is None else definitions
+        if key not in defns:
+            defns[key] = load_turbine(*key)
+        defn = defns[key]
         check_for_turbine(config, defn.kind, source)
     except DefinitionError as exc:
         if exc.source in (None, source):
@@ -147,8 +152,9 @@ def load_cases(path) -> list[RunConfig]:
         raise DefinitionError(f"invalid YAML: {exc}", source) from None
     if not isinstance(data, Mapping):
         raise DefinitionError("expected a mapping of run fields", source, None, data)
-    cases = [config_from_dict(d, source, path.parent) for d in expand_all(data, source,
-                                                                          path.parent)]
+    definitions: dict = {}
+    cases = [config_from_dict(d, source, path.parent, definitions)
+             for d in expand_all(data, source, path.parent)]
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise DefinitionError("case names must be unique after the sweep", source, "name", names)
