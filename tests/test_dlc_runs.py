@@ -90,8 +90,11 @@ def test_dlc61_idling_rotor_does_not_run_away():
     d = _window(df, cfg)
     assert d["hubWindSpeed"].mean() == pytest.approx(50.0, rel=0.05)
     assert np.degrees(d["pitch_1"]).min() == pytest.approx(90.0, abs=1e-6)
-    # feathered and without generator torque the rotor idles: far below 1 rpm
-    assert d["rotorSpeed"].abs().max() < 0.1
+    # feathered and without generator torque the rotor idles (600 s here: mean 6-7 %, peaks
+    # 14-15 % of rated speed, docs/load-cases.md): a run-away would head for rated speed
+    rated = load_turbine(IWT).operation.rated_rotor_speed_rpm * np.pi / 30
+    assert d["rotorSpeed"].abs().max() < 0.2 * rated
+    assert d["rotorSpeed"].mean() < 0.1 * rated
 
 
 def _rosco_library(tmp_path_factory):
