@@ -10,6 +10,17 @@ SHARED = REPO.parent / "shared"
 MINI = REPO / "docs" / "examples" / "mini-hawt"
 
 
+def cli_error(argv, capsys):
+    """(exit code, stderr lines) of ``flexrotor argv``; argparse's usage errors exit
+    themselves."""
+    from loads.cli import main
+    try:
+        rc = main(argv)
+    except SystemExit as exc:
+        rc = exc.code
+    return rc, capsys.readouterr().err.strip().splitlines()
+
+
 @pytest.fixture(scope="session")
 def iwt():
     return load_turbine("iwt-7.5-164")

@@ -6,6 +6,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import cli_error
 
 from loads.cli import main
 from loads.config import RunConfig
@@ -167,12 +168,8 @@ def test_flexrotor_post_openfast_names(results, capsys):
     (["post", ".", "--weibull", "2"], "--weibull"),
 ])
 def test_flexrotor_post_bad_input_is_one_line(capsys, argv, option):
-    try:
-        code = main(argv)
-    except SystemExit as exc:             # argparse's own checks exit 2 themselves
-        code = exc.code
+    code, err = cli_error(argv, capsys)
     assert code == 2
-    err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and option in err[0]
 
 

@@ -4,6 +4,7 @@ formulas evaluated by hand, the wind field they drive, the DLC table's expansion
 import numpy as np
 import pytest
 import yaml
+from conftest import cli_error
 
 from loads.build import wind_field
 from loads.cases import load_cases
@@ -129,10 +130,6 @@ def test_flexrotor_dlc_bad_options_exit_2(tmp_path, capsys, argv, option):
     opts = dict(zip(base[2::2], base[3::2]))
     opts.update(dict(zip(argv[::2], argv[1::2])))
     args = ["dlc", "iwt-7.5-164", *[x for kv in opts.items() for x in kv]]
-    try:
-        code = main(args)
-    except SystemExit as exc:             # argparse's own checks exit 2 themselves
-        code = exc.code
+    code, err = cli_error(args, capsys)
     assert code == 2
-    err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and option in err[0]
