@@ -119,7 +119,6 @@ def test_region_2_settles_on_the_optimal_tip_speed_ratio(tuning):
                         drive={"omega_rad_s": 0.9 * w8}))
     end = df[df["time"] > 80]
     assert end["rotorSpeed"].mean() == pytest.approx(w8, rel=0.005)
-    _v, _w, _p = tuning.operating
     assert end["pitch_1"].max() == pytest.approx(np.radians(tuning.fine_pitch_deg), abs=1e-6)
     assert (end["controlRegion"] == 2.0).all()
 
