@@ -278,4 +278,6 @@ def torque_case(config: RunConfig, blade_model: str | None = None, tables=None) 
         settle_revolutions=p.settle_revolutions, min_revolutions=p.min_revolutions,
         max_revolutions=p.max_revolutions, periodic_tol=p.periodic_tol,
         average_revolutions=p.average_revolutions, free_revolutions=p.free_revolutions,
-        speed_tol=p.speed_tol, max_iterations=p.max_iterations, output_dt=p.output_dt_s)
+        speed_tol=p.speed_tol, max_iterations=p.max_iterations,
+        ripple_settle_revolutions=p.ripple_settle_revolutions, ripple_damping=p.ripple_damping,
+        ripple_revolutions=p.ripple_revolutions, output_dt=p.output_dt_s)

@@ -173,6 +173,8 @@ def _torque(args) -> int:
             write_frame(r.torque_vs_azimuth, out / f"torque_vs_azimuth_{tag}.csv")
             write_frame(r.imposed, out / f"imposed_{tag}.csv")
             write_frame(r.free, out / f"free_{tag}.csv")
+            if r.ripple_run is not None:
+                write_frame(r.ripple_run, out / f"ripple_{tag}.csv")
         torque_azimuth_plot({k: (r.torque_vs_azimuth, r.mean_torque_nm)
                              for k, r in results.items()}, out / "torque_vs_azimuth.png",
                             title=f"{defn.name}, {args.wind:g} m/s, {args.omega:g} rad/s")
@@ -181,6 +183,12 @@ def _torque(args) -> int:
     # a run that diverged or could not be tuned: its status on stderr, exit 1 (what it
     # computed is in the output)
     failed = [(label, r.status) for label, r in results.items() if r.status != "completed"]
+    for label, r in results.items():
+        if r.status == "completed" and r.ripple_status not in ("completed", "not run"):
+            print(f"warning: {label}: periodic ripple not measured, its continued free run "
+                  f"{r.ripple_status}", file=sys.stderr)
+        elif r.status == "completed" and r.ripple_speed_warning():
+            print(f"warning: {label}: {r.ripple_speed_warning()}", file=sys.stderr)
     if args.json:
         print(json.dumps({"turbine": defn.name, "variant": defn.variant, "wind_m_s": args.wind,
                           "omega_rad_s": args.omega, "results": rows}, indent=2))

@@ -313,6 +313,12 @@ class ProcedureConfig(Config):
     free_revolutions: float = option(5.0, gt=0.0)
     speed_tol: float = option(0.002, gt=0.0, doc="relative free-run speed error accepted")
     max_iterations: int = option(6, ge=1)
+    ripple_settle_revolutions: int = option(6, ge=0, doc="periodic ripple: free revolutions "
+                                            "run on with graded damping first")
+    ripple_damping: float = option(10.0, ge=1.0, doc="periodic ripple: blade damping factor "
+                                   "at the start of those (1: nominal throughout)")
+    ripple_revolutions: int = option(5, ge=0, doc="periodic ripple: the free revolutions "
+                                     "then measured (0: not measured)")
     output_dt_s: float = option(0.05, gt=0.0, unit="s", doc="recorded torque and speed histories")
     compare_models: tuple[str, ...] = option(("rigid",), choices=("rigid", "cms", "beam"),
                                              doc="rigid-vs-flexible: the models beside the "

@@ -17,6 +17,12 @@
    ``speed_tol`` of Omega, the torque is corrected by secant iteration (each trial restarts
    from the same periodic state), the first step from the rotor's polar inertia: a torque
    error dQ changes the mean speed over a free run of length T by dQ T / (2 J).
+4. Periodic ripple: the last free run goes on ``ripple_settle_revolutions`` with the blade
+   damping graded down from ``ripple_damping`` times to nominal, which removes the release
+   transient, then ``ripple_revolutions`` at nominal damping, over which the synchronous
+   average's max - min is measured (:func:`periodic_ripple`); the resistant torque follows a
+   generator law meanwhile, because under tabulated loads the free speed is unstable
+   (:class:`_GeneratorLaw`).
 
 With ``secondary_rotors`` (the X-Rotor's, :mod:`loads.secondary`) there is no virtual
 generator: the secondary rotors' thrust at their design thrust coefficient acts from the start,
@@ -29,8 +35,7 @@ Reported: torque and speed histories (imposed and final free run), the final tor
 P = Q Omega, mean speed and speed ripple of the free run, the iterations, torque versus azimuth
 over the periodic revolutions, tip deflections. The speed ripple (max - min over the free run)
 holds the transient the release starts (the free rotor's modes differ from the held one's; a
-lightly damped blade mode decays over several revolutions); the periodic ripple is that of the
-free run's synchronous average over its whole revolutions (:func:`periodic_ripple`), the
+lightly damped blade mode decays over 7-12 revolutions); the periodic ripple (step 4) is the
 number to compare between models.
 """
 from __future__ import annotations
@@ -57,6 +62,9 @@ from .config import XROTOR_DAMPING
 from .post import azimuth_bins
 from .secondary import SecondaryRotorCoupling
 from .vawt import make_coupling
+
+#: relative speed error beyond which a periodic ripple is flagged
+RIPPLE_SPEED_TOL = 0.01
 
 
 @dataclass(frozen=True)
@@ -110,6 +118,12 @@ class TorqueCase(Config):
     free_revolutions: float = option(5.0, gt=0.0)
     speed_tol: float = option(0.002, gt=0.0)
     max_iterations: int = option(6, ge=1)
+    ripple_settle_revolutions: int = option(6, ge=0, doc="periodic ripple: free revolutions "
+                                            "run on with graded damping first")
+    ripple_damping: float = option(10.0, ge=1.0, doc="periodic ripple: blade damping factor "
+                                   "at the start of those (1: nominal throughout)")
+    ripple_revolutions: int = option(5, ge=0, doc="periodic ripple: the free revolutions "
+                                     "then measured (0: not measured)")
     output_dt: float = option(0.05, gt=0.0, unit="s")
     secondary_rotors: bool = option(False, doc="the secondary rotors' thrust is the resistant "
                                     "torque (tuned thrust coefficient), no virtual generator")
@@ -156,8 +170,28 @@ class TorqueResult:
     periodic: bool = True
     #: with secondary rotors: the tuned operating point and the final free run's means
     secondary: dict | None = None
-    #: max - min of the free run's synchronous average (:func:`periodic_ripple`) [rad/s]
+    #: max - min of the synchronous average of the free run continued past the release
+    #: transient (:func:`periodic_ripple`, :func:`_ripple_run`) [rad/s]
     periodic_ripple_rad_s: float = float("nan")
+    #: records of that continued run, and how it ended ('not run' when not measured)
+    ripple_run: pd.DataFrame | None = None
+    ripple_status: str = "not run"
+    #: the damping factor the graded revolutions started from (``ripple_damping`` unless
+    #: the solver needed a smaller step)
+    ripple_damping_used: float = float("nan")
+    #: the mean speed over those revolutions [rad/s]: under tabulated loads the free speed
+    #: drifts away from Omega (docs/xrotor.md), see :meth:`ripple_speed_warning`
+    ripple_mean_speed_rad_s: float = float("nan")
+
+    def ripple_speed_warning(self, tol: float = RIPPLE_SPEED_TOL) -> str | None:
+        """A sentence if the periodic ripple was measured more than ``tol`` (relative) off
+        the procedure's speed, else None."""
+        dev = self.ripple_mean_speed_rad_s / self.case.omega - 1
+        if not abs(dev) > tol:
+            return None
+        return (f"the periodic ripple was measured at a mean speed {100 * dev:+.1f} % off "
+                f"{self.case.omega:g} rad/s (docs/xrotor.md: the free speed under tabulated "
+                f"loads)")
 
     def summary(self) -> dict:
         tip = [c for c in self.free.columns if c.startswith(("tipOutward_", "tipUp_"))]
@@ -169,6 +203,9 @@ class TorqueResult:
                 "mean_speed_rad_s": self.mean_speed_rad_s,
                 "speed_ripple_rad_s": self.speed_ripple_rad_s,
                 "periodic_speed_ripple_rad_s": self.periodic_ripple_rad_s,
+                "ripple_status": self.ripple_status,
+                "ripple_mean_speed_rad_s": self.ripple_mean_speed_rad_s,
+                "ripple_damping_used": self.ripple_damping_used,
                 "speed_drift_rad_s2": self.speed_drift_rad_s2,
                 "revolutions": self.revolutions, "converged": self.converged,
                 "periodic": self.periodic,
@@ -268,8 +305,8 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     step = _Integrator(coupling, h)
     say = progress or (lambda msg: None)
 
-    def run(duration, integ=True):
-        df = model.run(duration, h=h, on_step=step if integ else coupling,
+    def run(duration, integ=True, on_step=None):
+        df = model.run(duration, h=h, on_step=on_step or (step if integ else coupling),
                        output_dt=case.output_dt)
         return df.attrs["status"]
 
@@ -377,7 +414,6 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     Qf = torques[-1]
     if free_df is not None and len(free_df) > 2:
         result.speed_drift_rad_s2 = float(np.polyfit(free_df["time"], free_df["rotorSpeed"], 1)[0])
-        result.periodic_ripple_rad_s = periodic_ripple(free_df)
     result.mean_torque_nm, result.power_w = Qf, Qf * case.omega
     result.mean_speed_rad_s, result.speed_ripple_rad_s = wf, ripple
     result.revolutions = wf * T_free / (2 * np.pi)
@@ -392,8 +428,69 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         result.secondary = _secondary_summary(coupling, free_df, Qf)
     result.free = free_df
     result.status = status
+    if status == "completed" and case.ripple_revolutions:
+        # a failure here leaves the torque result as it is: only the ripple is missing
+        law = None if case.secondary_rotors else _GeneratorLaw(coupling, Qf, case.omega)
+        (result.ripple_status, result.ripple_damping_used,
+         result.ripple_run) = _ripple_run(case, model, coupling, run, T, say, law)
+        if result.ripple_status == "completed":
+            result.periodic_ripple_rad_s = periodic_ripple(result.ripple_run)
+            result.ripple_mean_speed_rad_s = _mean(result.ripple_run, "rotorSpeed")
     result.wall_time_s = _time.time() - t_wall
     return result
+
+
+class _GeneratorLaw:
+    """The load coupling, then the resistant torque Q_f (w / Omega)^2 of a generator law.
+
+    Under tabulated loads the free speed is statically unstable (the flexible rotor's torque
+    rises with its speed, e-folding in 15 revolutions for the off-harmonic cms rotor;
+    docs/xrotor.md); a constant resistant torque lets the speed drift 1-2 % over the ripple
+    revolutions. The law's slope 2 Q_f / Omega (17 MN m s at 7.1 MN m, six times that
+    instability) holds the mean speed; against the 2P ripple it is a damper of c / (J 2 Omega)
+    = 3 %, which changes the ripple's amplitude by 0.05 %."""
+
+    def __init__(self, coupling, torque_nm, omega):
+        self.coupling, self.k = coupling, torque_nm / omega**2
+
+    def __call__(self, model, t):
+        self.coupling(model, t)
+        w = model.rotor_speed()
+        model.set_resistant_torque(self.k * w * w)
+
+
+def _ripple_run(case, model, coupling, run, T, say, law=None):
+    """The free run continued past the release transient: ``ripple_settle_revolutions`` with
+    the blade damping raised ``ripple_damping`` times and lowered geometrically to nominal (the
+    transient of the lightly damped edge modes decays in about one revolution instead of the
+    7-12 its nominal damping takes; lowered slowly, the forced response follows), then
+    ``ripple_revolutions`` at nominal damping; with ``law`` (a :class:`_GeneratorLaw`) as the
+    step hook instead of the constant resistant torque. A damping step the solver does not
+    survive (the baseline beam's Newton iteration at 10x) is retried from the same state with
+    its square root, down to nominal. Returns (status, damping factor used, their records)."""
+    n = case.ripple_settle_revolutions if case.blade != "rigid" else 0
+    saved, saved_aero = model.save_state(), coupling.save_state()
+    factor = case.ripple_damping if n else 1.0
+    while True:
+        status = "completed"
+        for k in range(n):
+            model.scale_blade_damping(factor ** (1 - k / n))
+            status = run(T, integ=False, on_step=law)
+            say(f"{case.blade}: ripple settling revolution {k + 1}/{n} (damping x{factor:.3g})")
+            if status != "completed":
+                break
+        model.scale_blade_damping(1.0)
+        if status == "completed" or factor <= 1.0:
+            break
+        say(f"{case.blade}: ripple settling {status}; again with damping x{factor**0.5:.3g}")
+        factor = factor**0.5 if factor > 1.5 else 1.0
+        model.restore_state(saved)
+        coupling.restore_state(saved_aero)
+    n_rec = len(model._records)
+    if status == "completed":
+        status = run((case.ripple_revolutions + 0.5) * T, integ=False, on_step=law)
+        say(f"{case.blade}: {case.ripple_revolutions} revolutions of periodic ripple")
+    return status, factor, model.results().iloc[n_rec:].reset_index(drop=True)
 
 
 def _knob(case, x) -> str:
@@ -417,14 +514,22 @@ def _secondary_summary(coupling, free: pd.DataFrame, thrust_torque: float) -> di
 
 def periodic_ripple(free: pd.DataFrame, bin_deg: float = 5.0) -> float:
     """Max - min [rad/s] of the rotor speed's synchronous average: the records of the whole
-    revolutions of ``free`` averaged in azimuth bins of ``bin_deg``. The release transient is
-    at a blade mode's frequency, not a rotor harmonic, and averages out of it (measured:
-    insensitive to the time step where the max - min over the run moved by 25 %)."""
+    revolutions of ``free``, less their linear drift, averaged in azimuth bins of ``bin_deg``.
+    A drift of the mean speed would otherwise add its rise over one revolution; a decaying
+    transient at a blade mode's frequency, not a rotor harmonic, mostly
+    averages out (what stays falls as 1 / revolutions: the free run is continued past it for
+    this, :func:`_ripple_run`)."""
     psi = np.unwrap(free["rotorAzimuth"].to_numpy(float))
-    turns = int((psi[-1] - psi[0]) // (2 * np.pi))
+    turns = int((psi[-1] - psi[0]) // (2 * np.pi)) if len(psi) else 0
     if turns < 1:
         return float("nan")
-    whole = free[psi - psi[0] < turns * 2 * np.pi]
+    rev = ((psi - psi[0]) // (2 * np.pi)).astype(int)
+    whole = free[rev < turns].copy()
+    t, w, rev = whole["time"].to_numpy(float), whole["rotorSpeed"].to_numpy(float), rev[rev < turns]
+    if turns > 1:   # the drift from the revolution means (a periodic part has equal ones)
+        t_rev = np.array([t[rev == k].mean() for k in range(turns)])
+        w_rev = np.array([w[rev == k].mean() for k in range(turns)])
+        whole["rotorSpeed"] = w - np.polyfit(t_rev, w_rev, 1)[0] * t
     mean = azimuth_bins(whole, "rotorSpeed", bin_deg=bin_deg)["rotorSpeed"]
     return float(mean.max() - mean.min())
 

@@ -10,6 +10,7 @@ import pytest
 
 from aero.tables import GroupLoadTable, LoadTables, read_load_tables, streamtube_tables
 from aero.vawt import dms, rotors_from_definition
+from loads.post import azimuth_bins
 from turbines import load_turbine
 from turbines.errors import DefinitionError
 from turbines.structure.bodies import BodyOptions
@@ -248,6 +249,34 @@ def test_periodic_ripple_is_the_synchronous_average():
     assert np.ptp(df["rotorSpeed"]) > 1.8 * 2 * a
     assert periodic_ripple(df) == pytest.approx(2 * a, rel=0.1)
     assert np.isnan(periodic_ripple(df.iloc[:10]))
+    # a drift of the mean speed (3 % over the run, a quarter of the ripple per revolution) is not
+    # ripple: removed through the revolution means, exactly for a linear one
+    df["rotorSpeed"] = periodic + 0.5 * a * t / T
+    assert np.ptp(azimuth_bins(df, "rotorSpeed")["rotorSpeed"]) > 1.08 * 2 * a * edge
+    assert periodic_ripple(df) == pytest.approx(2 * a * edge, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_periodic_ripple_is_measured_past_the_release_transient():
+    """The off-harmonic cms rotor: the periodic ripple of the procedure (free run continued
+    6 revolutions with graded damping, then 5 measured) equals that of revolutions 15-20 after
+    release at nominal damping, where the edge modes' ring-down (time constant about 7
+    revolutions at 0.5 %) has decayed to a tenth, within 3 %; the synchronous average of the
+    5-revolution free run alone holds enough of the transient to be 20 % higher. The generator
+    law of the continued run holds the speed (a constant torque lets it drift: the rotor under
+    tables is unstable in speed)."""
+    from loads.procedures import TorqueCase, imposed_rotation_torque, periodic_ripple
+    r = imposed_rotation_torque(TorqueCase(blade="cms", variant="off-harmonic"))
+    assert r.converged and len(r.ripple_run) > 0
+    long = imposed_rotation_torque(TorqueCase(blade="cms", variant="off-harmonic",
+                                              ripple_settle_revolutions=0, ripple_revolutions=15))
+    run = long.ripple_run
+    psi = np.unwrap(run["rotorAzimuth"].to_numpy(float))
+    settled = periodic_ripple(run[psi - psi[0] >= 10 * 2 * np.pi])
+    assert r.periodic_ripple_rad_s == pytest.approx(settled, rel=0.03)
+    assert abs(r.ripple_mean_speed_rad_s / OMEGA - 1) < 0.005
+    assert abs(long.ripple_mean_speed_rad_s / OMEGA - 1) < 0.005
+    assert periodic_ripple(r.free) > 1.2 * settled
 
 
 def test_procedure_reports_a_response_that_never_became_periodic():
@@ -320,3 +349,92 @@ def test_cms_and_beam_blades_deflect_alike_under_centrifugal_and_gravity_load():
     assert np.all(np.abs(rel_base) < 0.08)
     assert np.all(np.abs(rel_base) > np.abs(rel_stiff))
     assert out[None, "cms"][0] > 2.5 * out["stiff", "cms"][0]      # EI x 3: about 1/3
+
+
+def test_a_failed_ripple_run_keeps_the_torque_and_warns(monkeypatch, capsys):
+    """The continued free run that measures the periodic ripple fails (here replaced by one
+    that diverges): the torque result stands (exit 0, status completed), the ripple is NaN
+    with the reason in ``ripple_status`` and one warning line on stderr."""
+    import loads.procedures as procedures
+    from loads.cli import main
+    monkeypatch.setattr(procedures, "_ripple_run",
+                        lambda *a: ("diverged at t = 99.000 s: SolveDynamic terminated", 1.0,
+                                    pd.DataFrame()))
+    assert main(["torque", "xrotor", "--blades", "rigid", "--max-revolutions", "3", "--json",
+                 "--quiet"]) == 0
+    out, err = capsys.readouterr()
+    row = json.loads(out)["results"][0]
+    assert row["status"] == "completed" and row["mean_torque_Nm"] > 0
+    assert row["ripple_status"].startswith("diverged")
+    assert np.isnan(row["periodic_speed_ripple_rad_s"])
+    warn = [x for x in err.splitlines() if x.startswith("warning: rigid")]
+    assert len(warn) == 1 and "SolveDynamic" in warn[0]
+
+
+def test_a_ripple_measured_off_speed_is_flagged(monkeypatch, capsys):
+    """A periodic ripple measured while the free speed had drifted 2.4 % below Omega (the
+    tabulated-load free run is unstable in speed, docs/xrotor.md) comes with one warning
+    line that says by how much; within 1 % there is none."""
+    import loads.procedures as procedures
+    from loads.cli import main
+    T = 2 * np.pi / 0.81
+    t = np.arange(0.0, 5 * T, 0.05)
+    drifted = pd.DataFrame({"time": t, "rotorAzimuth": np.mod(0.81 * t, 2 * np.pi),
+                            "rotorSpeed": 0.81 + 0.01 * np.sin(2 * 0.81 * t)})
+    monkeypatch.setattr(procedures, "_ripple_run", lambda *a: ("completed", 1.0, drifted))
+    assert main(["torque", "xrotor", "--blades", "rigid", "--max-revolutions", "3", "--json",
+                 "--quiet"]) == 0
+    out, err = capsys.readouterr()
+    row = json.loads(out)["results"][0]
+    assert row["ripple_mean_speed_rad_s"] == pytest.approx(0.81, abs=1e-3)
+    assert row["periodic_speed_ripple_rad_s"] == pytest.approx(0.02, rel=0.01)
+    warn = [x for x in err.splitlines() if x.startswith("warning: rigid")]
+    assert len(warn) == 1 and "-2.4 %" in warn[0]
+    r = procedures.TorqueResult.__new__(procedures.TorqueResult)
+    r.case, r.ripple_mean_speed_rad_s = procedures.TorqueCase(), 0.83 * 1.009
+    assert r.ripple_speed_warning() is None
+
+
+def test_a_damping_step_the_solver_refuses_is_retried_smaller():
+    """The graded revolutions of the ripple run start from 10x damping; where the solver
+    stops at that step (here a stand-in model that fails above 5x), the same state is
+    restored and the step retried at its square root (3.16x), which is reported."""
+    from loads.procedures import TorqueCase, _ripple_run
+
+    class Model:
+        def __init__(self):
+            self._records, self.factor, self.restored = [], 1.0, 0
+
+        def scale_blade_damping(self, f):
+            self.factor = f
+
+        def save_state(self):
+            return len(self._records)
+
+        def restore_state(self, n):
+            self.restored += 1
+            del self._records[n:]
+
+        def results(self):
+            return pd.DataFrame({"step": self._records})
+
+    class Coupling:
+        def save_state(self):
+            return None
+
+        def restore_state(self, s):
+            pass
+
+    model, factors = Model(), []
+
+    def run(duration, integ=True, on_step=None):
+        factors.append(model.factor)
+        model._records.append(model.factor)
+        return "diverged at t = 1 s" if model.factor > 5 else "completed"
+
+    status, used, rec = _ripple_run(TorqueCase(blade="cms"), model, Coupling(), run, 1.0,
+                                    lambda m: None)
+    assert status == "completed" and used == pytest.approx(10**0.5)
+    assert model.restored == 1 and factors[0] == 10.0
+    assert factors[1] == pytest.approx(10**0.5) and len(factors) == 1 + 6 + 1
+    assert len(rec) == 1                       # the measured revolutions' records only
