@@ -20,9 +20,9 @@
 4. Periodic ripple: the last free run goes on ``ripple_settle_revolutions`` with the blade
    damping graded down from ``ripple_damping`` times to nominal, which removes the release
    transient, then ``ripple_revolutions`` at nominal damping, over which the synchronous
-   average's max - min is measured (:func:`periodic_ripple`); the resistant torque follows a
+   average's max - min is measured (:mod:`loads.ripple`); the resistant torque follows a
    generator law meanwhile, because under tabulated loads the free speed is unstable
-   (:class:`_GeneratorLaw`).
+   (:class:`loads.ripple.GeneratorLaw`).
 
 With ``secondary_rotors`` (the X-Rotor's, :mod:`loads.secondary`) there is no virtual
 generator: the secondary rotors' thrust at their design thrust coefficient acts from the start,
@@ -60,11 +60,9 @@ from turbines.typed import Config, option
 
 from .config import XROTOR_DAMPING
 from .post import azimuth_bins
+from .ripple import RIPPLE_SPEED_TOL, GeneratorLaw, periodic_ripple, ripple_run
 from .secondary import SecondaryRotorCoupling
 from .vawt import make_coupling
-
-#: relative speed error beyond which a periodic ripple is flagged
-RIPPLE_SPEED_TOL = 0.01
 
 
 @dataclass(frozen=True)
@@ -171,7 +169,7 @@ class TorqueResult:
     #: with secondary rotors: the tuned operating point and the final free run's means
     secondary: dict | None = None
     #: max - min of the synchronous average of the free run continued past the release
-    #: transient (:func:`periodic_ripple`, :func:`_ripple_run`) [rad/s]
+    #: transient (:func:`loads.ripple.periodic_ripple`, :func:`loads.ripple.ripple_run`) [rad/s]
     periodic_ripple_rad_s: float = float("nan")
     #: records of that continued run, and how it ended ('not run' when not measured)
     ripple_run: pd.DataFrame | None = None
@@ -430,67 +428,14 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
     result.status = status
     if status == "completed" and case.ripple_revolutions:
         # a failure here leaves the torque result as it is: only the ripple is missing
-        law = None if case.secondary_rotors else _GeneratorLaw(coupling, Qf, case.omega)
+        law = None if case.secondary_rotors else GeneratorLaw(coupling, Qf, case.omega)
         (result.ripple_status, result.ripple_damping_used,
-         result.ripple_run) = _ripple_run(case, model, coupling, run, T, say, law)
+         result.ripple_run) = ripple_run(case, model, coupling, run, T, say, law)
         if result.ripple_status == "completed":
             result.periodic_ripple_rad_s = periodic_ripple(result.ripple_run)
             result.ripple_mean_speed_rad_s = _mean(result.ripple_run, "rotorSpeed")
     result.wall_time_s = _time.time() - t_wall
     return result
-
-
-class _GeneratorLaw:
-    """The load coupling, then the resistant torque Q_f (w / Omega)^2 of a generator law.
-
-    Under tabulated loads the free speed is statically unstable (the flexible rotor's torque
-    rises with its speed, e-folding in 15 revolutions for the off-harmonic cms rotor;
-    docs/xrotor.md); a constant resistant torque lets the speed drift 1-2 % over the ripple
-    revolutions. The law's slope 2 Q_f / Omega (17 MN m s at 7.1 MN m, six times that
-    instability) holds the mean speed; against the 2P ripple it is a damper of c / (J 2 Omega)
-    = 3 %, which changes the ripple's amplitude by 0.05 %."""
-
-    def __init__(self, coupling, torque_nm, omega):
-        self.coupling, self.k = coupling, torque_nm / omega**2
-
-    def __call__(self, model, t):
-        self.coupling(model, t)
-        w = model.rotor_speed()
-        model.set_resistant_torque(self.k * w * w)
-
-
-def _ripple_run(case, model, coupling, run, T, say, law=None):
-    """The free run continued past the release transient: ``ripple_settle_revolutions`` with
-    the blade damping raised ``ripple_damping`` times and lowered geometrically to nominal (the
-    transient of the lightly damped edge modes decays in about one revolution instead of the
-    7-12 its nominal damping takes; lowered slowly, the forced response follows), then
-    ``ripple_revolutions`` at nominal damping; with ``law`` (a :class:`_GeneratorLaw`) as the
-    step hook instead of the constant resistant torque. A damping step the solver does not
-    survive (the baseline beam's Newton iteration at 10x) is retried from the same state with
-    its square root, down to nominal. Returns (status, damping factor used, their records)."""
-    n = case.ripple_settle_revolutions if case.blade != "rigid" else 0
-    saved, saved_aero = model.save_state(), coupling.save_state()
-    factor = case.ripple_damping if n else 1.0
-    while True:
-        status = "completed"
-        for k in range(n):
-            model.scale_blade_damping(factor ** (1 - k / n))
-            status = run(T, integ=False, on_step=law)
-            say(f"{case.blade}: ripple settling revolution {k + 1}/{n} (damping x{factor:.3g})")
-            if status != "completed":
-                break
-        model.scale_blade_damping(1.0)
-        if status == "completed" or factor <= 1.0:
-            break
-        say(f"{case.blade}: ripple settling {status}; again with damping x{factor**0.5:.3g}")
-        factor = factor**0.5 if factor > 1.5 else 1.0
-        model.restore_state(saved)
-        coupling.restore_state(saved_aero)
-    n_rec = len(model._records)
-    if status == "completed":
-        status = run((case.ripple_revolutions + 0.5) * T, integ=False, on_step=law)
-        say(f"{case.blade}: {case.ripple_revolutions} revolutions of periodic ripple")
-    return status, factor, model.results().iloc[n_rec:].reset_index(drop=True)
 
 
 def _knob(case, x) -> str:
@@ -510,28 +455,6 @@ def _secondary_summary(coupling, free: pd.DataFrame, thrust_torque: float) -> di
                      ("gyro_moment_Nm", "secondaryGyroMoment")):
         out[key] = {n: float(free[f"{col}_{n}"].mean()) for n in names}
     return out
-
-
-def periodic_ripple(free: pd.DataFrame, bin_deg: float = 5.0) -> float:
-    """Max - min [rad/s] of the rotor speed's synchronous average: the records of the whole
-    revolutions of ``free``, less their linear drift, averaged in azimuth bins of ``bin_deg``.
-    A drift of the mean speed would otherwise add its rise over one revolution; a decaying
-    transient at a blade mode's frequency, not a rotor harmonic, mostly
-    averages out (what stays falls as 1 / revolutions: the free run is continued past it for
-    this, :func:`_ripple_run`)."""
-    psi = np.unwrap(free["rotorAzimuth"].to_numpy(float))
-    turns = int((psi[-1] - psi[0]) // (2 * np.pi)) if len(psi) else 0
-    if turns < 1:
-        return float("nan")
-    rev = ((psi - psi[0]) // (2 * np.pi)).astype(int)
-    whole = free[rev < turns].copy()
-    t, w, rev = whole["time"].to_numpy(float), whole["rotorSpeed"].to_numpy(float), rev[rev < turns]
-    if turns > 1:   # the drift from the revolution means (a periodic part has equal ones)
-        t_rev = np.array([t[rev == k].mean() for k in range(turns)])
-        w_rev = np.array([w[rev == k].mean() for k in range(turns)])
-        whole["rotorSpeed"] = w - np.polyfit(t_rev, w_rev, 1)[0] * t
-    mean = azimuth_bins(whole, "rotorSpeed", bin_deg=bin_deg)["rotorSpeed"]
-    return float(mean.max() - mean.min())
 
 
 def _mean(df, col):

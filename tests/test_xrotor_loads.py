@@ -357,7 +357,7 @@ def test_a_failed_ripple_run_keeps_the_torque_and_warns(monkeypatch, capsys):
     with the reason in ``ripple_status`` and one warning line on stderr."""
     import loads.procedures as procedures
     from loads.cli import main
-    monkeypatch.setattr(procedures, "_ripple_run",
+    monkeypatch.setattr(procedures, "ripple_run",
                         lambda *a: ("diverged at t = 99.000 s: SolveDynamic terminated", 1.0,
                                     pd.DataFrame()))
     assert main(["torque", "xrotor", "--blades", "rigid", "--max-revolutions", "3", "--json",
@@ -381,7 +381,7 @@ def test_a_ripple_measured_off_speed_is_flagged(monkeypatch, capsys):
     t = np.arange(0.0, 5 * T, 0.05)
     drifted = pd.DataFrame({"time": t, "rotorAzimuth": np.mod(0.81 * t, 2 * np.pi),
                             "rotorSpeed": 0.81 + 0.01 * np.sin(2 * 0.81 * t)})
-    monkeypatch.setattr(procedures, "_ripple_run", lambda *a: ("completed", 1.0, drifted))
+    monkeypatch.setattr(procedures, "ripple_run", lambda *a: ("completed", 1.0, drifted))
     assert main(["torque", "xrotor", "--blades", "rigid", "--max-revolutions", "3", "--json",
                  "--quiet"]) == 0
     out, err = capsys.readouterr()
@@ -399,7 +399,8 @@ def test_a_damping_step_the_solver_refuses_is_retried_smaller():
     """The graded revolutions of the ripple run start from 10x damping; where the solver
     stops at that step (here a stand-in model that fails above 5x), the same state is
     restored and the step retried at its square root (3.16x), which is reported."""
-    from loads.procedures import TorqueCase, _ripple_run
+    from loads.procedures import TorqueCase
+    from loads.ripple import ripple_run
 
     class Model:
         def __init__(self):
@@ -432,7 +433,7 @@ def test_a_damping_step_the_solver_refuses_is_retried_smaller():
         model._records.append(model.factor)
         return "diverged at t = 1 s" if model.factor > 5 else "completed"
 
-    status, used, rec = _ripple_run(TorqueCase(blade="cms"), model, Coupling(), run, 1.0,
+    status, used, rec = ripple_run(TorqueCase(blade="cms"), model, Coupling(), run, 1.0,
                                     lambda m: None)
     assert status == "completed" and used == pytest.approx(10**0.5)
     assert model.restored == 1 and factors[0] == 10.0
