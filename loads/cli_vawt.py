@@ -184,11 +184,12 @@ def _torque(args) -> int:
     # computed is in the output)
     failed = [(label, r.status) for label, r in results.items() if r.status != "completed"]
     for label, r in results.items():
+        off_speed = r.ripple_speed_warning()
         if r.status == "completed" and r.ripple_status not in ("completed", "not run"):
             print(f"warning: {label}: periodic ripple not measured, its continued free run "
                   f"{r.ripple_status}", file=sys.stderr)
-        elif r.status == "completed" and r.ripple_speed_warning():
-            print(f"warning: {label}: {r.ripple_speed_warning()}", file=sys.stderr)
+        elif r.status == "completed" and off_speed:
+            print(f"warning: {label}: {off_speed}", file=sys.stderr)
     if args.json:
         print(json.dumps({"turbine": defn.name, "variant": defn.variant, "wind_m_s": args.wind,
                           "omega_rad_s": args.omega, "results": rows}, indent=2))

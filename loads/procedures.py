@@ -434,6 +434,8 @@ def imposed_rotation_torque(case: TorqueCase = TorqueCase(), progress=None) -> T
         if result.ripple_status == "completed":
             result.periodic_ripple_rad_s = periodic_ripple(result.ripple_run)
             result.ripple_mean_speed_rad_s = _mean(result.ripple_run, "rotorSpeed")
+        elif result.ripple_status.startswith("interrupted"):
+            result.status = result.ripple_status     # the user stopped the run: say so
     result.wall_time_s = _time.time() - t_wall
     return result
 
@@ -495,6 +497,7 @@ def compare_cases(cases, progress=None) -> tuple[pd.DataFrame, dict]:
         label = m if case.variant is None else f"{m} ({case.variant})"
         res = imposed_rotation_torque(case, progress)
         results[label] = res
+        stop = res.status.startswith("interrupted")    # Ctrl-C: no further cases
         s = res.summary()
         free = res.free
         rows.append({"model": label, "mean_torque_Nm": s["mean_torque_Nm"],
@@ -505,6 +508,8 @@ def compare_cases(cases, progress=None) -> tuple[pd.DataFrame, dict]:
                      "periodic": s["periodic"], "tip_out_upper_m": _mean(free, "tipOutward_upper1"),
                      "tip_out_lower_m": _mean(free, "tipOutward_lower1"),
                      "wall_time_s": s["wall_time_s"]})
+        if stop:
+            break
     df = pd.DataFrame(rows)
     df["power_change_pct"] = 100 * (df["power_W"] / df["power_W"].iloc[0] - 1)
     df.attrs["units"] = {"mean_torque_Nm": "N m", "power_W": "W", "mean_speed_rad_s": "rad/s",

@@ -45,7 +45,8 @@ def ripple_run(case, model, coupling, run, T, say, law=None):
     ``ripple_revolutions`` at nominal damping; with ``law`` (a :class:`GeneratorLaw`) as the
     step hook instead of the constant resistant torque. A damping step the solver does not
     survive (the baseline beam's Newton iteration at 10x) is retried from the same state with
-    its square root, down to nominal. Returns (status, damping factor used, their records)."""
+    its square root, down to nominal; an interrupted run is not. Returns (status, damping
+    factor used, their records)."""
     n = case.ripple_settle_revolutions if case.blade != "rigid" else 0
     saved, saved_aero = model.save_state(), coupling.save_state()
     factor = case.ripple_damping if n else 1.0
@@ -58,10 +59,11 @@ def ripple_run(case, model, coupling, run, T, say, law=None):
             if status != "completed":
                 break
         model.scale_blade_damping(1.0)
-        if status == "completed" or factor <= 1.0:
+        # only a diverged step is retried: an interruption (Ctrl-C) stops here
+        if not status.startswith("diverged") or factor <= 1.0:
             break
-        say(f"{case.blade}: ripple settling {status}; again with damping x{factor**0.5:.3g}")
         factor = factor**0.5 if factor > 1.5 else 1.0
+        say(f"{case.blade}: ripple settling {status}; again with damping x{factor:.3g}")
         model.restore_state(saved)
         coupling.restore_state(saved_aero)
     n_rec = len(model._records)

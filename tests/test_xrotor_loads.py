@@ -439,3 +439,30 @@ def test_a_damping_step_the_solver_refuses_is_retried_smaller():
     assert model.restored == 1 and factors[0] == 10.0
     assert factors[1] == pytest.approx(10**0.5) and len(factors) == 1 + 6 + 1
     assert len(rec) == 1                       # the measured revolutions' records only
+    # an interruption (Ctrl-C) is not a divergence: no retry, no measured revolutions
+    model, factors = Model(), []
+
+    def interrupted(duration, integ=True, on_step=None):
+        factors.append(model.factor)
+        return "interrupted at t = 1.000 s"
+
+    status, used, rec = ripple_run(TorqueCase(blade="cms"), model, Coupling(), interrupted,
+                                   1.0, lambda m: None)
+    assert status.startswith("interrupted") and factors == [10.0] and model.restored == 0
+
+
+def test_ctrl_c_in_the_ripple_run_stops_the_comparison(monkeypatch, capsys):
+    """Ctrl-C while the periodic ripple is measured (the continued run returns interrupted):
+    the torque result of that blade model is kept and reported, the next blade model is not
+    started, and the command says so in one line on stderr with exit 1."""
+    import loads.procedures as procedures
+    from loads.cli import main
+    monkeypatch.setattr(procedures, "ripple_run",
+                        lambda *a: ("interrupted at t = 99.000 s", 1.0, pd.DataFrame()))
+    rc = main(["torque", "xrotor", "--blades", "rigid,cms", "--max-revolutions", "3", "--json",
+               "--quiet"])
+    out, err = capsys.readouterr()
+    rows = json.loads(out)["results"]
+    assert rc == 1 and [r["blade_model"] for r in rows] == ["rigid"]
+    assert rows[0]["mean_torque_Nm"] > 0 and rows[0]["status"].startswith("interrupted")
+    assert [x for x in err.splitlines() if x.strip()] == ["rigid: interrupted at t = 99.000 s"]
