@@ -17,6 +17,8 @@ import numpy as np
 
 from turbines.errors import DefinitionError
 
+from . import field_kernel
+
 #: IEC 61400-1 ed. 4 turbine classes: reference wind speed V_ref [m/s] and turbulence
 #: category reference intensity I_ref [-] (Table 1)
 IEC_VREF = {"I": 50.0, "II": 42.5, "III": 37.5}
@@ -98,29 +100,41 @@ class FullField:
         """Length of the series [s]."""
         return (self.velocity.shape[0] - (0 if self.periodic else 1)) * self.dt
 
+    def _is_uniform(self, grid: np.ndarray) -> bool:
+        """The grid axis is evenly spaced (to 1e-9), evaluated once per axis."""
+        uniform = self.__dict__.get("_uniform", {})
+        if id(grid) not in uniform:
+            d = (grid[-1] - grid[0]) / (len(grid) - 1)
+            uniform[id(grid)] = bool(np.allclose(np.diff(grid), d, rtol=1e-9, atol=0.0))
+            object.__setattr__(self, "_uniform", uniform)
+        return uniform[id(grid)]
+
     def _axis(self, grid: np.ndarray, x: np.ndarray):
         """Cell index and weight along a grid axis (uniform grids by arithmetic)."""
         n = len(grid)
         d = (grid[-1] - grid[0]) / (n - 1)
-        uniform = self.__dict__.get("_uniform", {})
-        if id(grid) not in uniform:
-            uniform[id(grid)] = bool(np.allclose(np.diff(grid), d, rtol=1e-9, atol=0.0))
-            object.__setattr__(self, "_uniform", uniform)
-        if uniform[id(grid)]:
+        if self._is_uniform(grid):
             u = (x - grid[0]) / d
             i = np.clip(np.floor(u).astype(np.intp), 0, n - 2)
             return i, np.clip(u - i, 0.0, 1.0)
         i = np.clip(np.searchsorted(grid, x) - 1, 0, n - 2)
         return i, np.clip((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0, 1.0)
 
-    def at(self, position: np.ndarray, t: float) -> np.ndarray:
+    def at(self, position: np.ndarray, t: float, kernel: str = "auto") -> np.ndarray:
         """Velocity [m/s] at global positions (..., 3) [m] and time ``t`` [s]: linear in
-        time, bilinear over the grid (points outside it take the edge's values); the eight
-        neighbours of every point gathered in one indexing of the flattened field."""
+        time, bilinear over the grid (points outside it take the edge's values). ``kernel``
+        'auto' takes the compiled loop (:mod:`loads.field_kernel`) where numba is installed,
+        'numpy' the numpy code: the eight neighbours of every point gathered in one indexing
+        of the flattened field."""
         p = np.asarray(position, float)
         shape = p.shape[:-1]
         p = p.reshape(-1, 3)
         nt, ny, nz, _ = self.velocity.shape
+        if kernel == "auto" and field_kernel.AVAILABLE:
+            uniform = (self._is_uniform(self.y), self._is_uniform(self.z))
+            out = field_kernel.gather(self._flat, (nt, ny, nz), self.y, self.z, uniform,
+                                      self.periodic, self.dt, self.mean_speed, self.x_ref, t, p)
+            return out.reshape(*shape, 3)
         s = (t - (p[:, 0] - self.x_ref) / self.mean_speed) / self.dt
         if self.periodic:
             s = np.mod(s, nt)

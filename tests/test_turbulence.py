@@ -8,6 +8,7 @@ import struct
 import numpy as np
 import pytest
 
+from loads import field_kernel
 from loads.config import RunConfig, check_for_turbine
 from loads.turbulence import (
     FullField,
@@ -86,11 +87,12 @@ def _linear_field(periodic=False):
     return FullField(v, 0.5, y, z, 10.0, 90.0, periodic)
 
 
-def test_interpolation_is_exact_for_a_linear_field():
+@pytest.mark.parametrize("kernel", ["auto", "numpy"])
+def test_interpolation_is_exact_for_a_linear_field(kernel):
     f = _linear_field()
     p = np.array([[0.0, -22.0, 71.0], [0.0, 17.5, 113.0], [0.0, 0.0, 90.0]])
     t = 3.3
-    got = f.at(p, t)
+    got = f.at(p, t, kernel=kernel)
     y, z = p[:, 1], p[:, 2]
     np.testing.assert_allclose(got[:, 0], 10 + 0.01 * y + 0.02 * z + 0.5 * t, rtol=1e-12)
     np.testing.assert_allclose(got[:, 1], 1 + t, rtol=1e-12)
@@ -98,6 +100,27 @@ def test_interpolation_is_exact_for_a_linear_field():
     # outside the grid: the edge's values
     assert f.at(np.array([0.0, 0.0, 500.0]), t)[0] == pytest.approx(f.at(np.array(
         [0.0, 0.0, 120.0]), t)[0])
+
+
+@pytest.mark.skipif(not field_kernel.AVAILABLE, reason="numba (the 'fast' extra) is not "
+                    "installed: the compiled field interpolation is not used")
+@pytest.mark.parametrize("periodic", [False, True])
+@pytest.mark.parametrize("uniform", [True, False])
+def test_the_compiled_field_interpolation_equals_the_numpy_code(periodic, uniform):
+    rng = np.random.default_rng(11)
+    y = np.linspace(-80.0, 80.0, 9) if uniform else np.array([-80, -50, -20, 0, 5, 30, 80.0])
+    z = np.linspace(20.0, 180.0, 7) if uniform else np.array([20, 40, 100, 110, 180.0])
+    v = rng.normal([11.0, 0.0, 0.0], [1.8, 1.4, 0.9], (40, len(y), len(z), 3))
+    f = FullField(v, 0.25, y, z, 11.0, 119.0, periodic, x_ref=-3.0)
+    # points inside, outside and on the grid lines, up- and downwind of the plane
+    p = np.column_stack([rng.uniform(-30, 30, 300), rng.uniform(-100, 100, 300),
+                         rng.uniform(0, 200, 300)])
+    p[:20, 1], p[:20, 2] = y[rng.integers(0, len(y), 20)], z[rng.integers(0, len(z), 20)]
+    for t in (0.0, 3.37, 9.75, 12.0, -1.0):         # the ends held or wrapped
+        np.testing.assert_allclose(f.at(p, t), f.at(p, t, kernel="numpy"), rtol=1e-12,
+                                   atol=1e-12)
+    grid = p.reshape(10, 30, 3)
+    assert f.at(grid, 2.0).shape == (10, 30, 3)
 
 
 def test_frozen_turbulence_reaches_a_downwind_point_later():
