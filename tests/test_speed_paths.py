@@ -148,6 +148,15 @@ def test_compiled_station_kinematics_equal_the_numpy_code():
              for b in batch.bodies]
     for a, b in zip(applied[False], applied[True]):
         assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    # what the channels read: stations, lumped masses' positions and accelerations, roots
+    kin = {}
+    for use in (False, True):
+        batch.use_kernel = use
+        kin[use] = batch.channel_kinematics(model.mbs)
+    for a, b in zip(kin[False], kin[True]):
+        assert a.shape == b.shape
+        assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    assert np.abs(kin[False][2]).max() > 5.0          # centripetal accelerations: not vacuous
 
 
 @pytest.mark.parametrize("use_kernel", [False, True])
@@ -219,3 +228,14 @@ def test_tower_top_pose_alone_equals_the_full_station_states():
     assert np.abs(pos - st.position[-1]).max() <= 1e-12 * np.abs(st.position[-1]).max()
     assert np.abs(rot - st.rotation[-1]).max() <= 1e-12
     assert np.abs(st.position[-1] - model._top_reference).max() > 1e-3    # deflected
+    # the lumped masses' and the top's accelerations, compiled and numpy
+    from turbines.structure.bodies import kernels as body_kernels
+    if not body_kernels.AVAILABLE:
+        return
+    got = {}
+    for use in (False, True):
+        tb.use_kernel = use
+        got[use] = (*tb.mass_points(model.mbs, kin=kin)[2:], tb.accelerations(model.mbs, -1, kin))
+    for a, b in zip(got[False], got[True]):
+        assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
+    assert np.abs(got[False][1]).max() > 1e-3           # the tower moves: not vacuous

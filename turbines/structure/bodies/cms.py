@@ -13,6 +13,7 @@ from exudyn.FEM import ObjectFFRFreducedOrderInterface
 from ...definition import frames
 from ...definition.frames import cross_rows
 from ..beamfe import BeamFE, _shape
+from . import kernels
 from .base import Body, States, _frame_loads, _output
 
 
@@ -74,6 +75,7 @@ class CmsBody(Body):
                  rotation, stations, gravity, omega, centre, interface=(), beta=None,
                  foreshortening=False, mode_damping=()):
         self.model = "cms"
+        self.use_kernel = kernels.AVAILABLE     # the compiled point kinematics (numba)
         self.fe = fe
         self.basis = basis
         pts, masses, T = _point_cloud(fe, lumps)
@@ -193,8 +195,15 @@ class CmsBody(Body):
         return advance_kinematics(kin, lead) if lead else kin
 
     def _point_acc(self, mbs, local0, shapes, kin=None):
-        """Accelerations and positions of body points ``local0`` (k,3) with shapes (k,3,nm)."""
+        """Accelerations and positions of body points ``local0`` (k,3) with shapes (k,3,nm);
+        through the compiled kernel where numba is installed (the numpy code below is its
+        reference)."""
         r, A, _v, w, a0, al, q, qd, qdd = kin or self.kinematics(mbs)
+        if self.use_kernel:
+            S = np.ascontiguousarray(shapes, float).reshape(3 * len(local0), -1)
+            pos, acc = kernels.points(r, A, w, a0, al, q, qd, qdd,
+                                      np.ascontiguousarray(local0, float), S)
+            return acc, pos
         arm = (local0 + shapes @ q) @ A.T
         rel_v = (shapes @ qd) @ A.T
         rel_a = (shapes @ qdd) @ A.T
@@ -232,7 +241,10 @@ class CmsBody(Body):
         """Position and c2 frame of one station (``states(kin=kin)`` at ``index``, without
         evaluating the others' frames)."""
         r, A, _v, _w, _, _, q, qd, _ = kin
-        local = self._local(q, qd)[0][index]
+        if self.foreshortening is None:      # the one station alone
+            local = self._point[index] + self._u[index] @ q
+        else:
+            local = self._local(q, qd)[0][index]
         rot = A @ frames.rotation_from_vector(self._r[index] @ q) @ self._frames[index]
         return r + local @ A.T, rot
 

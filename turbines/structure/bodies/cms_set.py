@@ -33,6 +33,8 @@ class CmsBladeSet:
             self.point, self._U, self._Rs, self.frames,
             self._fs._H if self._fs is not None else np.zeros((0, nm * nm)),
             self._fs._Wt if self._fs is not None else np.zeros((3 * n, 0))))
+        self._k_lumps = (np.ascontiguousarray(self._lump_local, float),
+                         np.ascontiguousarray(self._lump_S, float))
         Wt = self._k_args[5]
         nz = (Wt.reshape(3, n, -1) != 0).any(0)                    # (n, E)
         self._fs_end = np.array([1 + np.flatnonzero(row).max() if row.any() else 0
@@ -94,7 +96,17 @@ class CmsBladeSet:
     def channel_kinematics(self, mbs):
         """What the output channels need, from one read of the coordinates, arrays per blade
         (B, ...), global: station positions (n,3), lumped-mass positions and accelerations
-        (k,3) (as :meth:`CmsBody.mass_points`), root (frame) positions (3,) and rotations."""
+        (k,3) (as :meth:`CmsBody.mass_points`), root (frame) positions (3,) and rotations.
+        Through the compiled kernels where ``use_kernel`` (the numpy code below is their
+        reference)."""
+        if self.use_kernel:
+            c, cd, cdd, q, qd, qdd = self._coordinates(mbs)
+            point, U, Rs, fr, H, Wt = self._k_args
+            pos, _rot, _vel, _w, A, _arm = kernels.stations(
+                c, cd, cdd, q, qd, qdd, 0.0, point, U, Rs, fr, self._identity_frames, H, Wt,
+                self._fs_end, self._fs is not None)
+            lump_p, lump_a = kernels.lumps(c, cd, cdd, q, qd, qdd, *self._k_lumps)
+            return pos, lump_p, lump_a, c[:, :3], A
         r, A, _v, w, a0, al, q, qd, qdd = self._stacked(mbs)
         B, k = len(q), len(self._lump_local)
         AT = A.transpose(0, 2, 1)

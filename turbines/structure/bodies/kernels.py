@@ -20,9 +20,9 @@ import numpy as np
 from ...compiled import AVAILABLE, compile_loops
 
 # AVAILABLE (from turbines.compiled): the compiled kernels can run (numba is installed)
-__all__ = ["AVAILABLE", "loads", "stations"]
+__all__ = ["AVAILABLE", "loads", "lumps", "points", "stations"]
 #: the loop functions replaced by their compiled versions at the first use
-_LOOPS = ("_rodrigues", "_stations", "_loads")
+_LOOPS = ("_rodrigues", "_stations", "_loads", "_lump_points", "_lumps")
 
 
 def _compile() -> None:
@@ -216,3 +216,85 @@ def loads(force, moment, A, arm, U, Rs):
     _loads(np.ascontiguousarray(force, float), np.ascontiguousarray(moment, float), A, arm, U,
            Rs, total_f, total_m, gen)
     return total_f, total_m, gen
+
+
+def _lump_points(r, A, w, a0, al, q, qd, qdd, local, S, pos, acc):
+    """Positions and accelerations (k, 3), global, of body points ``local`` (k, 3) moving
+    with modal shapes S (3 k, nm) on a frame at r with rotation A, angular velocity w and
+    acceleration al, origin acceleration a0: arm = A (local + S q),
+    acc = a0 + al x arm + w x (w x arm + 2 A S qd) + A S qdd."""
+    k, nm = local.shape[0], q.shape[0]
+    lo, lv, la = np.empty(3), np.empty(3), np.empty(3)      # body-axes point and its rates
+    for p in range(k):
+        for i in range(3):
+            x, v, a = local[p, i], 0.0, 0.0
+            row = 3 * p + i
+            for m in range(nm):
+                x += S[row, m] * q[m]
+                v += S[row, m] * qd[m]
+                a += S[row, m] * qdd[m]
+            lo[i], lv[i], la[i] = x, v, a
+        r0 = A[0, 0] * lo[0] + A[0, 1] * lo[1] + A[0, 2] * lo[2]
+        r1 = A[1, 0] * lo[0] + A[1, 1] * lo[1] + A[1, 2] * lo[2]
+        r2 = A[2, 0] * lo[0] + A[2, 1] * lo[1] + A[2, 2] * lo[2]
+        v0 = A[0, 0] * lv[0] + A[0, 1] * lv[1] + A[0, 2] * lv[2]
+        v1 = A[1, 0] * lv[0] + A[1, 1] * lv[1] + A[1, 2] * lv[2]
+        v2 = A[2, 0] * lv[0] + A[2, 1] * lv[1] + A[2, 2] * lv[2]
+        i0 = w[1] * r2 - w[2] * r1 + 2.0 * v0
+        i1 = w[2] * r0 - w[0] * r2 + 2.0 * v1
+        i2 = w[0] * r1 - w[1] * r0 + 2.0 * v2
+        pos[p, 0], pos[p, 1], pos[p, 2] = r[0] + r0, r[1] + r1, r[2] + r2
+        acc[p, 0] = (a0[0] + al[1] * r2 - al[2] * r1 + w[1] * i2 - w[2] * i1
+                     + A[0, 0] * la[0] + A[0, 1] * la[1] + A[0, 2] * la[2])
+        acc[p, 1] = (a0[1] + al[2] * r0 - al[0] * r2 + w[2] * i0 - w[0] * i2
+                     + A[1, 0] * la[0] + A[1, 1] * la[1] + A[1, 2] * la[2])
+        acc[p, 2] = (a0[2] + al[0] * r1 - al[1] * r0 + w[0] * i1 - w[1] * i0
+                     + A[2, 0] * la[0] + A[2, 1] * la[1] + A[2, 2] * la[2])
+
+
+def _lumps(c, cd, cdd, q, qd, qdd, local, S, pos, acc):
+    """:func:`_lump_points` of B blades (pos, acc (B, k, 3)) whose frames are Euler-parameter
+    coordinates c, cd, cdd (B, 7): A, omega, alpha as
+    :func:`turbines.definition.frames.euler_parameter_frames`."""
+    A = np.empty((3, 3))
+    w, al = np.empty(3), np.empty(3)
+    for b in range(q.shape[0]):
+        e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
+        A[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
+        A[0, 1] = 2.0 * (e1 * e2 - e0 * e3)
+        A[0, 2] = 2.0 * (e1 * e3 + e0 * e2)
+        A[1, 0] = 2.0 * (e1 * e2 + e0 * e3)
+        A[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
+        A[1, 2] = 2.0 * (e2 * e3 - e0 * e1)
+        A[2, 0] = 2.0 * (e1 * e3 - e0 * e2)
+        A[2, 1] = 2.0 * (e2 * e3 + e0 * e1)
+        A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+        for out, d in ((w, cd), (al, cdd)):          # G ep_t, G ep_tt
+            d0, d1, d2, d3 = d[b, 3], d[b, 4], d[b, 5], d[b, 6]
+            out[0] = 2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3)
+            out[1] = 2.0 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3)
+            out[2] = 2.0 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3)
+        _lump_points(c[b, :3], A, w, cdd[b, :3], al, q[b], qd[b], qdd[b], local, S, pos[b],
+                     acc[b])
+
+
+def lumps(c, cd, cdd, q, qd, qdd, local, S):
+    """:func:`_lumps` with its outputs allocated: (positions, accelerations) (B, k, 3)."""
+    _compile()
+    nb, k = q.shape[0], local.shape[0]
+    pos = np.empty((nb, k, 3))
+    acc = np.empty((nb, k, 3))
+    _lumps(c, cd, cdd, np.ascontiguousarray(q, float), np.ascontiguousarray(qd, float),
+           np.ascontiguousarray(qdd, float), local, S, pos, acc)
+    return pos, acc
+
+
+def points(r, A, w, a0, al, q, qd, qdd, local, S):
+    """:func:`_lump_points` of one body with its outputs allocated: (positions,
+    accelerations) (k, 3)."""
+    _compile()
+    k = local.shape[0]
+    pos, acc = np.empty((k, 3)), np.empty((k, 3))
+    c = [np.ascontiguousarray(x, float) for x in (r, A, w, a0, al, q, qd, qdd)]
+    _lump_points(*c, local, S, pos, acc)
+    return pos, acc
