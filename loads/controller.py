@@ -178,6 +178,13 @@ def cached_tuning(turbine: str, variant: str | None, control: ControllerConfig
     return tuning
 
 
+def _clip(x: float, lo: float, hi: float) -> float:
+    """np.clip of one float (a NaN stays NaN), without numpy's per-call cost in the
+    controller step."""
+    y = lo if float(x) < lo else float(x)       # minimum(maximum(x, lo), hi), as numpy
+    return hi if y > hi else y
+
+
 class PitchActuator:
     """Collective pitch [deg] of a second-order actuator (natural frequency ``omega`` [rad/s],
     damping ratio ``zeta`` < 1) following a command held between controller samples: the
@@ -316,15 +323,15 @@ class BaselineController(Controller):
         q = self.torque_law(self.speed_f, pitch)
         q_max = 1.1 * tu.rated_torque
         step = c.torque_rate * tu.rated_torque * dt
-        q = float(np.clip(q, max(0.0, self.torque - step), min(q_max, self.torque + step)))
+        q = _clip(q, max(0.0, self.torque - step), min(q_max, self.torque + step))
         # pitch: gain-scheduled PI on the speed error with an anti-windup integrator
         e = self.speed_f - tu.omega_rated
         kp, ki = tu.gains(pitch)
         lo, hi = tu.fine_pitch_deg, c.max_pitch_deg
-        self.integral = float(np.clip(self.integral + np.degrees(ki * e * dt), lo, hi))
-        cmd = float(np.clip(self.integral + np.degrees(kp * e), lo, hi))
+        self.integral = _clip(self.integral + math.degrees(ki * e * dt), lo, hi)
+        cmd = _clip(self.integral + math.degrees(kp * e), lo, hi)
         rate = c.max_pitch_rate_deg_s * dt
-        cmd = float(np.clip(cmd, self.pitch_cmd - rate, self.pitch_cmd + rate))
+        cmd = _clip(cmd, self.pitch_cmd - rate, self.pitch_cmd + rate)
         return q, cmd
 
 

@@ -67,6 +67,12 @@ def test_rotation_from_vector_matches_scipy():
                             np.zeros((1, 3))])
     got = fr.rotation_from_vector(theta.reshape(2, 12, 3)).reshape(-1, 3, 3)
     np.testing.assert_allclose(got, Rotation.from_rotvec(theta).as_matrix(), atol=1e-12)
+    # one vector takes the scalar Rodrigues path: the same matrices, over the series switch
+    one = np.concatenate([theta, [[3.0, -1.0, 0.5], [0.0, 0.0, np.pi]],
+                          np.outer([1e-7, 9.9e-7, 1.01e-6, 1e-5, 1e-3], [0.6, -0.8, 0.0])])
+    for v in one:
+        np.testing.assert_allclose(fr.rotation_from_vector(v),
+                                   Rotation.from_rotvec(v).as_matrix(), rtol=0, atol=1e-15)
 
 
 def test_skew_is_the_cross_product():

@@ -58,6 +58,8 @@ its root twist of +16.7 deg (leading edge upwind).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation as _Rotation
 
@@ -154,6 +156,16 @@ def rotation_from_vector(theta) -> np.ndarray:
     if theta.shape[-1] != 3:
         raise ValueError(f"rotation vectors need 3 components on the last axis (got shape "
                          f"{theta.shape})")
+    if theta.ndim == 1:       # one vector: Rodrigues in scalars (a tenth of scipy's call cost)
+        x, y, z = theta.tolist()
+        a = math.sqrt(x * x + y * y + z * z)
+        if a < 1e-6:          # the series to the round-off of the exact terms
+            s, c = 1.0 - a * a / 6.0, 0.5 - a * a / 24.0
+        else:                 # (1 - cos a) / a^2 as 2 sin^2(a / 2) / a^2: no cancellation
+            s, c = math.sin(a) / a, 2.0 * (math.sin(0.5 * a) / a) ** 2
+        return np.array([[1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+                         [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+                         [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
     R = _Rotation.from_rotvec(theta.reshape(-1, 3)).as_matrix()
     return R.reshape((*theta.shape[:-1], 3, 3))
 

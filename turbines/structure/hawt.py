@@ -16,6 +16,7 @@ arrays in the report's global frame.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -231,6 +232,7 @@ class TurbineModel(HawtChannels, SimulationModel):
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
             bopt = bopt.replace(reference_speed_rad_s=rotor.omega(self._rated_rpm))
         self._pitch_built = self._pitch(0.0)      # a controller's pitch moves on from it
+        self._offset_last = None                  # (time, offset) of _pitch_offset
         pitch0 = np.radians(self._pitch_built)
         self.blades, self.pitch_joints, self._root0 = [], [], []
         for k in range(self.n_blades):
@@ -282,9 +284,16 @@ class TurbineModel(HawtChannels, SimulationModel):
         return float(p(t)) if callable(p) else float(p)
 
     def _pitch_offset(self, mbs, t, item, params):
-        """Pitch bearing rotation about z_b relative to the built (t = 0) pitch: R_z(-d pitch)."""
-        d = np.radians(self._pitch(t) - self._pitch_built)
-        return [0.0, 0.0, 0.0, 0.0, 0.0, -d]
+        """Pitch bearing rotation about z_b relative to the built (t = 0) pitch: R_z(-d pitch).
+        Exudyn asks every bearing at every Newton iteration (about 50 calls a step, all at the
+        step's end time): the offset is evaluated once per time (the pitch is a function of
+        time; a controller's actuator is continuous where it takes a new command)."""
+        last = self._offset_last
+        if last is not None and last[0] == t:
+            return last[1]
+        d = math.radians(self._pitch(t) - self._pitch_built)
+        self._offset_last = (t, [0.0, 0.0, 0.0, 0.0, 0.0, -d])
+        return self._offset_last[1]
 
     def _out(self, node, kind):
         return np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType, kind)))
@@ -427,6 +436,7 @@ class TurbineModel(HawtChannels, SimulationModel):
         return float(np.ravel(self._out(self.generator_node, "Coordinates_t"))[0])
 
     def _before_step(self, t, h):
+        self._offset_last = None          # the pitch offsets are evaluated afresh each step
         self.drive.before_step(t, h, self.drive_speed())
 
     def channel_units(self, columns) -> dict:
