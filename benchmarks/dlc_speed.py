@@ -6,8 +6,8 @@ For each hub wind (default 8 m/s, below rated: h = 0.04 s; 18 m/s, above: h = 0.
 default steps) it times, in one process: the turbulence generation, the coupled run (BEM,
 controller, full-field wind at every station) and the same model without aerodynamics and
 controller (structure only, the same step and output), and reports simulated seconds per
-wall second and their ratio, plus the Python time per step of the wind interpolation and the
-controller.
+wall second and their ratio, plus the Python time per step of the wind interpolation. The
+channels are recorded at the interval of the cases `flexrotor dlc` writes (0.08 s, 12.5 Hz).
 
 Run: python benchmarks/dlc_speed.py [--duration 600] [--winds 8,18] [--json]. Not a test.
 """
@@ -23,6 +23,7 @@ import numpy as np
 
 from loads.build import build, turbulent_field
 from loads.config import RunConfig, default_time_step
+from loads.iec import OUTPUT_DT_S
 from turbines import load_turbine
 
 
@@ -34,7 +35,9 @@ def case(wind: float, duration: float, aero: bool = True) -> RunConfig:
         "drive": {"mode": "free", "controller": "baseline"} if aero else
         {"mode": "imposed"},
         "wind": {"kind": "turbulent", "speed_m_s": wind, "shear_exponent": 0.2},
-        "aero": {"model": "bem" if aero else "none"}, "duration_s": duration})
+        "aero": {"model": "bem" if aero else "none"}, "duration_s": duration,
+        # the output interval of the cases `flexrotor dlc` writes (12.5 Hz)
+        "outputs": {"dt_s": OUTPUT_DT_S}})
 
 
 def run(wind: float, duration: float) -> dict:
@@ -47,7 +50,8 @@ def run(wind: float, duration: float) -> dict:
     # the coupled case (build generates its own field again, before the clock starts)
     model, loop = build(cfg, defn)
     t0 = time.perf_counter()
-    df = model.run(duration, h=h, on_step=loop, extra_channels=loop.channels)
+    df = model.run(duration, h=h, on_step=loop, extra_channels=loop.channels,
+                   output_dt=cfg.outputs.dt_s)
     coupled = time.perf_counter() - t0
     steps = duration / h
     wind_field = loop.coupling.wind
@@ -61,7 +65,7 @@ def run(wind: float, duration: float) -> dict:
                         aero=cfg.aero.replace(model="none"))
     s_model, _ = build(s_cfg, defn)
     t0 = time.perf_counter()
-    s_model.run(duration, h=h)
+    s_model.run(duration, h=h, output_dt=cfg.outputs.dt_s)
     structure = time.perf_counter() - t0
     return {"wind_m_s": wind, "h": h, "duration_s": duration,
             "generation_s": gen, "coupled_sim_per_wall": duration / (coupled + gen),
