@@ -144,6 +144,34 @@ def test_pitch_time_function_turns_the_blades(iwt):
                                atol=2e-3)
 
 
+def test_the_pitch_bearing_frame_set_per_step_equals_an_offset_function(iwt):
+    """The moving pitch turns the bearings' joint frame once per step, to the pitch at the
+    step's end; a Python offset function that Exudyn evaluates in every Newton iteration (the
+    former implementation, rebuilt here) gives the same motion: pitch ramp and back on a
+    turning, flexible rotor under gravity."""
+    def pitch(t):
+        return 6.0 * np.sin(2.0 * t) ** 2
+    opts = TurbineOptions(blade=BodyOptions(model="cms"), tower=None, rotor=Drive(
+        "imposed", speed_rpm=10.0), pitch_deg=pitch)
+    runs = []
+    for per_step in (True, False):
+        model = TurbineModel(iwt, opts)
+        if not per_step:
+            model._pitch_driven = False
+
+            def offset(mbs, t, item, params, model=model):
+                return [0.0] * 5 + [-np.radians(pitch(t) - model._pitch_built)]
+            for joint in model.pitch_joints:
+                model.mbs.SetObjectParameter(joint, "offsetUserFunction", offset)
+        runs.append(model.run(1.2, h=0.02, output_dt=0.04))
+    a, b = runs
+    for c in ("bladeRootBending_Mx_1", "bladeRootBending_My_2", "bladeRootTorsion_Mz_3",
+              "pitch_1", "tipDeflection_y_1"):
+        span = np.ptp(b[c]) + 1e-12
+        assert np.abs(a[c] - b[c]).max() <= 1e-8 * max(span, np.abs(b[c]).max()), c
+    assert np.ptp(b["pitch_1"]) > np.radians(5.0)              # the pitch did move
+
+
 @pytest.mark.slow
 def test_imposed_speed_gravity_torque(iwt):
     """Flexible tower and blades, smooth ramp to 10 rpm, gravity only: over whole revolutions the

@@ -232,7 +232,10 @@ class TurbineModel(HawtChannels, SimulationModel):
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
             bopt = bopt.replace(reference_speed_rad_s=rotor.omega(self._rated_rpm))
         self._pitch_built = self._pitch(0.0)      # a controller's pitch moves on from it
-        self._offset_last = None                  # (time, offset) of _pitch_offset
+        # a pitch that moves turns the bearings' joint frames each step (_before_solve)
+        self._pitch_driven = callable(options.pitch_deg)
+        self._pitch_set = 0.0                     # the bearings' turn now [rad]
+        self._bearing_markers = []                # (hub-side marker, its R0, its origin)
         pitch0 = np.radians(self._pitch_built)
         self.blades, self.pitch_joints, self._root0 = [], [], []
         for k in range(self.n_blades):
@@ -247,8 +250,7 @@ class TurbineModel(HawtChannels, SimulationModel):
             parent = mbs.AddMarker(eii.MarkerBodyRigid(
                 bodyNumber=self.rotor_body, localHT=exu.HT(rotation=R0, translation=list(o))))
             joint = body.attach(mbs, parent, R0)
-            if callable(options.pitch_deg):
-                mbs.SetObjectParameter(joint, "offsetUserFunction", self._pitch_offset)
+            self._bearing_markers.append((parent, R0, o))
             self.blades.append(body)
             self.pitch_joints.append(joint)
             self._root0.append((psi, R0))
@@ -283,17 +285,21 @@ class TurbineModel(HawtChannels, SimulationModel):
         p = self.options.pitch_deg
         return float(p(t)) if callable(p) else float(p)
 
-    def _pitch_offset(self, mbs, t, item, params):
-        """Pitch bearing rotation about z_b relative to the built (t = 0) pitch: R_z(-d pitch).
-        Exudyn asks every bearing at every Newton iteration (about 50 calls a step, all at the
-        step's end time): the offset is evaluated once per time (the pitch is a function of
-        time; a controller's actuator is continuous where it takes a new command)."""
-        last = self._offset_last
-        if last is not None and last[0] == t:
-            return last[1]
+    def _before_solve(self, t: float) -> None:
+        """Turn the pitch bearings to the pitch at ``t``, the end of the step Exudyn solves
+        next (the time at which an offset user function would be evaluated in every Newton
+        iteration): the joints' frame on the hub side is rotated by R_z(-(pitch(t) - built
+        pitch)) about z_b. Setting the frame once per step replaces a Python offset function
+        that Exudyn called about 50 times a step."""
+        if not self._pitch_driven:
+            return
         d = math.radians(self._pitch(t) - self._pitch_built)
-        self._offset_last = (t, [0.0, 0.0, 0.0, 0.0, 0.0, -d])
-        return self._offset_last[1]
+        if d != self._pitch_set:
+            turn = frames.rot_z(-d)
+            for marker, R0, o in self._bearing_markers:
+                self.mbs.SetMarkerParameter(marker, "localHT",
+                                            exu.HT(rotation=R0 @ turn, translation=list(o)))
+            self._pitch_set = d
 
     def _out(self, node, kind):
         return np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType, kind)))
@@ -436,7 +442,6 @@ class TurbineModel(HawtChannels, SimulationModel):
         return float(np.ravel(self._out(self.generator_node, "Coordinates_t"))[0])
 
     def _before_step(self, t, h):
-        self._offset_last = None          # the pitch offsets are evaluated afresh each step
         self.drive.before_step(t, h, self.drive_speed())
 
     def channel_units(self, columns) -> dict:

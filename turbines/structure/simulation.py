@@ -101,6 +101,10 @@ class SimulationModel:
     def _before_run(self) -> None:
         """Model-specific set-up before the first step of a run."""
 
+    def _before_solve(self, t: float) -> None:
+        """Model-specific work after ``on_step``, before Exudyn solves the step ending at
+        ``t`` [s] (what the user's update changed is then final)."""
+
     def channels(self, time: float | None = None) -> dict:  # pragma: no cover - interface
         raise NotImplementedError
 
@@ -145,6 +149,7 @@ class SimulationModel:
                 self._before_step(t, h)
                 if on_step is not None:
                     on_step(self, t)
+                self._before_solve(t)
                 if t - h >= self._next_out - 1e-9 * dt_out:
                     # the pre-step hook sees the state of the step's start, t - h: record it
                     # when that time reaches the output grid start + n dt_out
