@@ -22,7 +22,7 @@ from ...compiled import AVAILABLE, compile_loops
 # AVAILABLE (from turbines.compiled): the compiled kernels can run (numba is installed)
 __all__ = ["AVAILABLE", "loads", "lumps", "points", "stations"]
 #: the loop functions replaced by their compiled versions at the first use
-_LOOPS = ("_rodrigues", "_stations", "_loads", "_lump_points", "_lumps")
+_LOOPS = ("_rodrigues", "_ep_rotation", "_stations", "_loads", "_lump_points", "_lumps")
 
 
 def _compile() -> None:
@@ -50,6 +50,20 @@ def _rodrigues(t0, t1, t2, out):
     out[2, 1] = c * t1 * t2 + s * t0
 
 
+def _ep_rotation(e0, e1, e2, e3, A):
+    """Rotation matrix (3, 3) into A of Euler parameters (e0 the scalar part), as they are
+    (not renormalised), as :func:`turbines.definition.frames.euler_parameter_frames`."""
+    A[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
+    A[0, 1] = 2.0 * (e1 * e2 - e0 * e3)
+    A[0, 2] = 2.0 * (e1 * e3 + e0 * e2)
+    A[1, 0] = 2.0 * (e1 * e2 + e0 * e3)
+    A[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
+    A[1, 2] = 2.0 * (e2 * e3 - e0 * e1)
+    A[2, 0] = 2.0 * (e1 * e3 - e0 * e2)
+    A[2, 1] = 2.0 * (e2 * e3 + e0 * e1)
+    A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+
+
 def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H, Wt,
               fs_end, has_fs, pos, rot, vel, angvel, A_out, arm_out):
     """Stations of B blades (see the module docstring). c, cd, cdd (B, 7): frame coordinates
@@ -71,15 +85,7 @@ def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H
     cde = np.empty(ne)
     for b in range(nb):
         e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
-        A[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
-        A[0, 1] = 2 * (e1 * e2 - e0 * e3)
-        A[0, 2] = 2 * (e1 * e3 + e0 * e2)
-        A[1, 0] = 2 * (e1 * e2 + e0 * e3)
-        A[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
-        A[1, 2] = 2 * (e2 * e3 - e0 * e1)
-        A[2, 0] = 2 * (e1 * e3 - e0 * e2)
-        A[2, 1] = 2 * (e2 * e3 + e0 * e1)
-        A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+        _ep_rotation(e0, e1, e2, e3, A)
         G[0, 0], G[0, 1], G[0, 2], G[0, 3] = -2 * e1, 2 * e0, -2 * e3, 2 * e2
         G[1, 0], G[1, 1], G[1, 2], G[1, 3] = -2 * e2, 2 * e3, 2 * e0, -2 * e1
         G[2, 0], G[2, 1], G[2, 2], G[2, 3] = -2 * e3, -2 * e2, 2 * e1, 2 * e0
@@ -260,15 +266,7 @@ def _lumps(c, cd, cdd, q, qd, qdd, local, S, pos, acc):
     w, al = np.empty(3), np.empty(3)
     for b in range(q.shape[0]):
         e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
-        A[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
-        A[0, 1] = 2.0 * (e1 * e2 - e0 * e3)
-        A[0, 2] = 2.0 * (e1 * e3 + e0 * e2)
-        A[1, 0] = 2.0 * (e1 * e2 + e0 * e3)
-        A[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
-        A[1, 2] = 2.0 * (e2 * e3 - e0 * e1)
-        A[2, 0] = 2.0 * (e1 * e3 - e0 * e2)
-        A[2, 1] = 2.0 * (e2 * e3 + e0 * e1)
-        A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
+        _ep_rotation(e0, e1, e2, e3, A)
         for out, d in ((w, cd), (al, cdd)):          # G ep_t, G ep_tt
             d0, d1, d2, d3 = d[b, 3], d[b, 4], d[b, 5], d[b, 6]
             out[0] = 2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3)
