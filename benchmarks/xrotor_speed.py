@@ -8,8 +8,9 @@ Part 2 (``--accuracy``) runs the whole D2.6 procedure with cms blades at h = 0.0
 0.01 s and prints the extracted torque against the finest step.
 
 Run: python benchmarks/xrotor_speed.py [--accuracy] [--repeats N] [--models cms,rigid]
-[--json]. Prints tables (JSON: {"rows": [{"blade", "h", "threads", "coupled_sim_per_wall",
-"structure_sim_per_wall", "python_ms_per_step"}]}); not a test.
+[--json]. Prints tables (JSON: {"rows": [{"blade", "h", "threads", "status",
+"coupled_sim_per_wall", "structure_sim_per_wall", "python_ms_per_step"}]}; a run that stops
+early is reported with its status and no speed); not a test.
 """
 import argparse
 import json
@@ -25,13 +26,15 @@ DURATION = 60.0
 
 
 def timed(defn, tables, model, h, threads, repeats):
-    best, per_step = None, None
+    best, per_step, status = None, None, "completed"
     for _ in range(repeats):
         m = VawtModel(defn, VawtOptions(blade=BodyOptions(model=model), threads=threads))
         c = TabulatedLoads(m, tables, 12.5, h=h)
         t0 = time.perf_counter()
-        m.run(DURATION, h=h, on_step=c, output_dt=0.1)
+        df = m.run(DURATION, h=h, on_step=c, output_dt=0.1)
         wall = time.perf_counter() - t0
+        if df.attrs["status"] != "completed":     # a run that stopped early times nothing
+            return None, None, df.attrs["status"]
         # the Python part of a step: the coupling alone, repeated at the final state
         t1 = time.perf_counter()
         for _ in range(200):
@@ -40,7 +43,7 @@ def timed(defn, tables, model, h, threads, repeats):
         py = (time.perf_counter() - t1) / 200
         if best is None or wall < best:
             best, per_step = wall, py
-    return best, per_step
+    return best, per_step, status
 
 
 ROWS = (("cms", 0.04, 1), ("cms", 0.02, 1), ("cms", 0.02, 2), ("rigid", 0.02, 1),
@@ -66,11 +69,14 @@ def speed(repeats, models=("cms", "rigid", "beam")):
     for model, h, threads in ROWS:
         if model not in models:
             continue
-        wall, py = timed(defn, tables, model, h, threads, repeats if model != "beam" else 1)
+        wall, py, status = timed(defn, tables, model, h, threads,
+                                 repeats if model != "beam" else 1)
         rows.append({"blade": model, "h": h, "threads": threads, "output_hz": 10.0,
-                     "coupled_sim_per_wall": DURATION / wall, "python_ms_per_step": 1e3 * py,
+                     "status": status,
+                     "coupled_sim_per_wall": DURATION / wall if wall else None,
+                     "python_ms_per_step": 1e3 * py if wall else None,
                      "structure_sim_per_wall": structure_only(defn, model, h, threads, repeats)
-                     if model != "beam" else None})
+                     if model != "beam" and wall else None})
     return rows
 
 
@@ -80,6 +86,9 @@ def print_speed(rows, repeats):
     print(f"{'blades':8s} {'h [s]':>6s} {'threads':>7s} {'sim s / wall s':>15s} "
           f"{'structure only':>15s} {'Python per step [ms]':>21s}")
     for r in rows:
+        if r["coupled_sim_per_wall"] is None:
+            print(f"{r['blade']:8s} {r['h']:6.2f} {r['threads']:7d}  not timed: {r['status']}")
+            continue
         so = r["structure_sim_per_wall"]
         print(f"{r['blade']:8s} {r['h']:6.2f} {r['threads']:7d} {r['coupled_sim_per_wall']:15.1f} "
               f"{'' if so is None else f'{so:.1f}':>15s} {r['python_ms_per_step']:21.2f}")
