@@ -126,6 +126,8 @@ class FullField:
         'auto' takes the compiled loop (:mod:`loads.field_kernel`) where numba is installed,
         'numpy' the numpy code: the eight neighbours of every point gathered in one indexing
         of the flattened field."""
+        if kernel not in ("auto", "numpy"):
+            raise ValueError(f"kernel: 'auto' or 'numpy' (got {kernel!r})")
         p = np.asarray(position, float)
         shape = p.shape[:-1]
         p = p.reshape(-1, 3)

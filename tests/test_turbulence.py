@@ -121,6 +121,8 @@ def test_the_compiled_field_interpolation_equals_the_numpy_code(periodic, unifor
                                    atol=1e-12)
     grid = p.reshape(10, 30, 3)
     assert f.at(grid, 2.0).shape == (10, 30, 3)
+    with pytest.raises(ValueError, match="kernel"):
+        f.at(p, 1.0, kernel="numba")
 
 
 def test_frozen_turbulence_reaches_a_downwind_point_later():

@@ -22,7 +22,8 @@ from ...compiled import AVAILABLE, compile_loops
 # AVAILABLE (from turbines.compiled): the compiled kernels can run (numba is installed)
 __all__ = ["AVAILABLE", "loads", "lumps", "points", "stations"]
 #: the loop functions replaced by their compiled versions at the first use
-_LOOPS = ("_rodrigues", "_ep_rotation", "_stations", "_loads", "_lump_points", "_lumps")
+_LOOPS = ("_rodrigues", "_ep_rotation", "_ep_rates", "_stations", "_loads", "_lump_points",
+          "_lumps")
 
 
 def _compile() -> None:
@@ -64,6 +65,16 @@ def _ep_rotation(e0, e1, e2, e3, A):
     A[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
 
 
+def _ep_rates(e0, e1, e2, e3, d, b, out):
+    """G d[b, 3:7] into out (3,): the global angular velocity (d the parameters' rates) or
+    acceleration (d their second rates; G_t ep_t vanishes) of Euler parameters e, with
+    G = 2 [[-e1, e0, -e3, e2], [-e2, e3, e0, -e1], [-e3, -e2, e1, e0]]."""
+    d0, d1, d2, d3 = d[b, 3], d[b, 4], d[b, 5], d[b, 6]
+    out[0] = 2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3)
+    out[1] = 2.0 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3)
+    out[2] = 2.0 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3)
+
+
 def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H, Wt,
               fs_end, has_fs, pos, rot, vel, angvel, A_out, arm_out):
     """Stations of B blades (see the module docstring). c, cd, cdd (B, 7): frame coordinates
@@ -78,7 +89,6 @@ def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H
     A = np.empty((3, 3))
     T = np.empty((3, 3))
     Ra = np.empty((3, 3))
-    G = np.empty((3, 4))
     q = np.empty(nm)
     qd = np.empty(nm)
     ce = np.empty(ne)
@@ -86,15 +96,10 @@ def _stations(c, cd, cdd, q0, qd0, qdd0, lead, point, U, Rs, frames, identity, H
     for b in range(nb):
         e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
         _ep_rotation(e0, e1, e2, e3, A)
-        G[0, 0], G[0, 1], G[0, 2], G[0, 3] = -2 * e1, 2 * e0, -2 * e3, 2 * e2
-        G[1, 0], G[1, 1], G[1, 2], G[1, 3] = -2 * e2, 2 * e3, 2 * e0, -2 * e1
-        G[2, 0], G[2, 1], G[2, 2], G[2, 3] = -2 * e3, -2 * e2, 2 * e1, 2 * e0
-        w = np.zeros(3)
-        al = np.zeros(3)
-        for i in range(3):
-            for k in range(4):
-                w[i] += G[i, k] * cd[b, 3 + k]
-                al[i] += G[i, k] * cdd[b, 3 + k]
+        w = np.empty(3)
+        al = np.empty(3)
+        _ep_rates(e0, e1, e2, e3, cd, b, w)
+        _ep_rates(e0, e1, e2, e3, cdd, b, al)
         r = np.empty(3)
         v = np.empty(3)
         for i in range(3):
@@ -267,11 +272,8 @@ def _lumps(c, cd, cdd, q, qd, qdd, local, S, pos, acc):
     for b in range(q.shape[0]):
         e0, e1, e2, e3 = c[b, 3], c[b, 4], c[b, 5], c[b, 6]
         _ep_rotation(e0, e1, e2, e3, A)
-        for out, d in ((w, cd), (al, cdd)):          # G ep_t, G ep_tt
-            d0, d1, d2, d3 = d[b, 3], d[b, 4], d[b, 5], d[b, 6]
-            out[0] = 2.0 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3)
-            out[1] = 2.0 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3)
-            out[2] = 2.0 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3)
+        _ep_rates(e0, e1, e2, e3, cd, b, w)
+        _ep_rates(e0, e1, e2, e3, cdd, b, al)
         _lump_points(c[b, :3], A, w, cdd[b, :3], al, q[b], qd[b], qdd[b], local, S, pos[b],
                      acc[b])
 
