@@ -114,6 +114,10 @@ class UnsteadyBEM:
         self.rotor, self.inflow, self.options, self.relax_s = rotor, inflow, options, relax_s
         self.W = None              # induced velocity (blades, stations, 2): normal, tangential
         self._stall_pos, self._stall_neg = rotor.polars.stall_angles()
+        # the stations with a lift peak, and their stall angles (the stalled fraction's set)
+        self._lifting = np.isfinite(self._stall_pos)
+        self._stall_lifting = (self._stall_pos[..., self._lifting],
+                               self._stall_neg[..., self._lifting])
         self._t_stall = None
         self.W_int = None
         self.W_qs_old = None
@@ -276,11 +280,11 @@ class UnsteadyBEM:
         attack at the last evaluation lies beyond the static stall angles of their polar."""
         if self._flow is None:
             return 0.0
-        alpha = self._flow[0]
-        lifting = np.isfinite(self._stall_pos)
-        with np.errstate(invalid="ignore"):
-            out = (alpha > self._stall_pos) | (alpha < self._stall_neg)
-        return float(out[..., lifting].mean()) if lifting.any() else 0.0
+        if not self._lifting.any():
+            return 0.0
+        alpha = self._flow[0][..., self._lifting]
+        pos, neg = self._stall_lifting
+        return float(((alpha > pos) | (alpha < neg)).mean())
 
     @staticmethod
     def _alpha(un, ut, e_n, e_t, x_c, y_c):

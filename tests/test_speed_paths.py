@@ -3,12 +3,14 @@ against the numpy equations, the blades' frame kinematics from one read of the c
 vectors against Exudyn's own node outputs, and the default time step by case kind."""
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from aero import kernels
 from aero.bem import BEMOptions, RotorGeometry
 from aero.coupling import UnsteadyBEM
 from loads.config import RunConfig, default_time_step, hawt_step_kind
 from turbines.definition.frames import rot_x
+from turbines.structure import load_sums
 
 
 def _rotor_inputs(rotor, azimuth, rpm=10.0, wind=11.0):
@@ -239,3 +241,61 @@ def test_tower_top_pose_alone_equals_the_full_station_states():
     for a, b in zip(got[False], got[True]):
         assert np.abs(a - b).max() <= 1e-10 * max(np.abs(a).max(), 1.0)
     assert np.abs(got[False][1]).max() > 1e-3           # the tower moves: not vacuous
+
+
+@pytest.mark.parametrize("kernel", [False, pytest.param(True, marks=pytest.mark.skipif(
+    not load_sums.AVAILABLE, reason="numba is not installed"))])
+def test_rigid_part_load_against_eulers_equations(kernel):
+    """A rigid part turning about a tilted axis with an offset CG: the d'Alembert force is
+    m (g - a_cg) with the centripetal and tangential accelerations written out, the moment
+    about the node -(J w_dot + w x J w) in body axes (Euler's equations) plus the CG's arm."""
+    rng = np.random.default_rng(7)
+    A = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+    J = np.diag([4.0e5, 2.5e5, 1.2e5])                  # principal axes = node axes
+    m, cg = 3.0e4, np.array([1.5, -0.4, 0.8])
+    wb, alb = np.array([0.9, 0.0, 0.9]), np.array([0.05, -0.02, 0.1])   # body axes
+    w, al = A @ wb, A @ alb
+    p0, a0, g = np.array([2.0, 1.0, 100.0]), np.array([0.3, -0.1, 0.2]), np.array([0, 0, -9.81])
+    f, mo = load_sums.rigid_load(A, w, al, a0, p0, m, cg, J, p0, g, kernel=kernel)
+    arm = A @ cg
+    a_cg = a0 + np.cross(al, arm) + np.cross(w, np.cross(w, arm))
+    np.testing.assert_allclose(f, m * (g - a_cg), rtol=1e-13)
+    euler = -(J @ alb + np.cross(wb, J @ wb))            # body axes
+    np.testing.assert_allclose(mo, A @ euler + np.cross(arm, f), rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.skipif(not load_sums.AVAILABLE, reason="numba is not installed")
+def test_compiled_load_sums_equal_the_numpy_code():
+    """Blade-root, lumped-mass and rigid-part force summation: the compiled loops against
+    their numpy form on random states, to round-off; the root sum of lumps alone equals the
+    lumped-mass sum (two codes, one quantity)."""
+    rng = np.random.default_rng(3)
+    B, k, n, ns = 3, 40, 25, 31
+    pos, acc = rng.normal(size=(B, k, 3)) * 30, rng.normal(size=(B, k, 3)) * 5
+    mass, g = rng.uniform(10, 900, k), np.array([0.0, 0.0, -9.81])
+    f_ext, m_ext = rng.normal(size=(B, n, 3)) * 1e3, rng.normal(size=(B, n, 3)) * 1e2
+    stations = rng.normal(size=(B, ns, 3)) * 30
+    back = Rotation.from_rotvec([0.01, -0.02, 0.3]).as_matrix()
+    ref = load_sums.blade_root_loads(pos, acc, mass, g, f_ext, m_ext, stations, back,
+                                     kernel=False)
+    got = load_sums.blade_root_loads(pos, acc, mass, g, f_ext, m_ext, stations, back,
+                                     kernel=True)
+    for a, b in zip(got, ref):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())
+    zero = np.zeros((B, n, 3))
+    F, M = load_sums.blade_root_loads(pos, acc, mass, g, zero, zero, stations, back)
+    about = np.array([0.5, -1.0, 2.0])
+    for kernel in (False, True):
+        for b in range(B):
+            Fl, Ml = load_sums.lumped_load(pos[b], acc[b], mass, g, about, kernel=kernel)
+            np.testing.assert_allclose(Fl, F[b], rtol=1e-12)
+            np.testing.assert_allclose(Ml, M[b] - np.cross(about, F[b]), rtol=1e-11,
+                                       atol=1e-11 * np.abs(M[b]).max())
+    A = Rotation.from_rotvec([0.3, 1.1, -0.4]).as_matrix()
+    J = rng.normal(size=(3, 3)) * 1e4
+    J = J @ J.T
+    args = (A, rng.normal(size=3), rng.normal(size=3), rng.normal(size=3), rng.normal(size=3),
+            2.5e5, rng.normal(size=3), J, rng.normal(size=3), g)
+    for a, b in zip(load_sums.rigid_load(*args, kernel=True),
+                    load_sums.rigid_load(*args, kernel=False)):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())

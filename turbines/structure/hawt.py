@@ -302,7 +302,20 @@ class TurbineModel(HawtChannels, SimulationModel):
             self._pitch_set = d
 
     def _out(self, node, kind):
-        return np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType, kind)))
+        """Node output ``kind`` (an OutputVariableType name); within a run's pre-step hook
+        read once per step (read-only: the memo hands the same array to every caller)."""
+        memo = self._step_outputs
+        if memo is None:
+            return np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType,
+                                                                   kind)))
+        key = (int(node), kind)
+        value = memo.get(key)
+        if value is None:
+            value = np.asarray(self.mbs.GetNodeOutput(node, getattr(exu.OutputVariableType,
+                                                                    kind)))
+            value.flags.writeable = False
+            memo[key] = value
+        return value
 
     # ------------------------------------------------------------------ aero interface
     def blade_states(self, lead: float = 0.0) -> list[States]:

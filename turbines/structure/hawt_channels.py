@@ -10,6 +10,7 @@ import numpy as np
 
 from ..definition import frames
 from ..definition.frames import cross_rows
+from .load_sums import blade_root_loads, lumped_load, rigid_load
 
 
 class HawtChannels:
@@ -51,7 +52,9 @@ class HawtChannels:
         Ru = R_rotor @ self._root_rotations                                  # (B, 3, 3)
         Fr = np.einsum("bji,bj->bi", Ru, F_all)
         Mr = np.einsum("bji,bj->bi", Ru, M0_all - cross_rows(p0, F_all))
-        tip = np.array([k[3].T @ (k[1][-1] - k[2]) for k in kins]) - self._stations.point[-1]
+        Rr_all = np.array([k[3] for k in kins])
+        tip = np.einsum("bji,bj->bi", Rr_all, np.array([k[1][-1] for k in kins]) - p0) \
+            - self._stations.point[-1]
         az = (phi + self._root_azimuths) % (2 * np.pi)
         values = np.column_stack([az, np.full(B, pitch), Mr[:, 1], -Mr[:, 0], Mr[:, 2],
                                   Fr, tip])
@@ -97,10 +100,10 @@ class HawtChannels:
             ch[f"yawBearing_F{a}"] = v
         if self.tower is not None:
             _arc, mass, pos, acc = self.tower.body.mass_points(mbs, kin=tkin)
-            f_in = mass[:, None] * (self.gravity - acc)
             base = self.tower.body.root_position_ref
-            Fb = Fy + f_in.sum(0)
-            Mb = My + cross_rows(top_now - base, Fy) + cross_rows(pos - base, f_in).sum(0)
+            F_t, M_t = lumped_load(pos, acc, mass, self.gravity, base)
+            Fb = Fy + F_t
+            Mb = My + cross_rows(top_now - base, Fy) + M_t
             if self._tower_loads is not None:     # tower drag
                 tpos = self.tower.body.states(mbs, kin=tkin).position
                 f_ext = self._tower_loads @ self.R
@@ -133,6 +136,7 @@ class HawtChannels:
         mbs = self.mbs
         if self._batch is not None:
             st, lump_p, lump_a, r, A = self._batch.channel_kinematics(mbs)
+            self._kin_arrays = (st, lump_p, lump_a)
             b0 = self.blades[0]
             return [((b0.fe.arc, b0.lump_mass, lump_p[k], lump_a[k]), st[k], r[k], A[k])
                     for k in range(len(self.blades))]
@@ -174,28 +178,22 @@ class HawtChannels:
         if any(m is not masses[0] for m in masses):
             loads = [self._outboard_load(k, kin[0], kin[1]) for k, kin in enumerate(kins)]
             return [f for f, _ in loads], [m for _, m in loads]
-        n = self._n_load
-        pos = np.array([pts[2] for pts, *_ in kins])
-        f_in = masses[0][:, None] * (self.gravity - np.array([pts[3] for pts, *_ in kins]))
-        f_ext = np.array(self._blade_loads) @ self._load_back
-        m_ext = np.array(self._blade_moments) @ self._load_back
-        p_ext = np.array([kin[1][:n] for kin in kins])
-        F = f_in.sum(1) + f_ext.sum(1)
-        M = (cross_rows(pos, f_in).sum(1) + cross_rows(p_ext, f_ext).sum(1) + m_ext.sum(1))
-        return F, M
+        if self._batch is not None:          # the stacked arrays the batch gave
+            stations, pos, acc = self._kin_arrays
+        else:
+            stations = np.array([kin[1] for kin in kins])
+            pos = np.array([pts[2] for pts, *_ in kins])
+            acc = np.array([pts[3] for pts, *_ in kins])
+        return blade_root_loads(pos, acc, masses[0], self.gravity, np.array(self._blade_loads),
+                                np.array(self._blade_moments), stations, self._load_back)
 
     def _rigid_load(self, node, m, c, J, about):
         """Gravity minus inertia (d'Alembert) of a rigid part on ``node`` (CG ``c`` and inertia
         ``J`` in node axes): force and moment about ``about``, simulation frame."""
-        A = self._out(node, "RotationMatrix").reshape(3, 3)
-        w = self._out(node, "AngularVelocity")
-        al = self._out(node, "AngularAcceleration")
-        arm = A @ c
-        a_cg = frames.point_acceleration(self._out(node, "Acceleration"), al, w, arm)
-        f = m * (self.gravity - a_cg)
-        Jg = A @ J @ A.T
-        mo = -(Jg @ al + cross_rows(w, Jg @ w))
-        return f, mo + cross_rows(self._out(node, "Position") + arm - about, f)
+        out = self._out
+        return rigid_load(out(node, "RotationMatrix").reshape(3, 3), out(node, "AngularVelocity"),
+                          out(node, "AngularAcceleration"), out(node, "Acceleration"),
+                          out(node, "Position"), m, c, J, about, self.gravity)
 
     def _rotor_rotation(self):
         return self._out(self.rotor_node, "RotationMatrix").reshape(3, 3)

@@ -46,6 +46,9 @@ class SimulationModel:
     #: (e.g. ``{"timeIntegration.newton.relativeTolerance": 1e-5}``; measured in
     #: benchmarks/structure_options.py)
     solver_options: dict | None = None
+    #: node outputs of the current step's start state, memoised while ``run``'s pre-step
+    #: hook runs (the state cannot change within it); None outside the hook
+    _step_outputs: dict | None = None
 
     def _init_records(self):
         self._records: list[dict] = []
@@ -145,6 +148,7 @@ class SimulationModel:
         interrupted, failed = [], []
 
         def prestep(mbs, t):
+            self._step_outputs = {}
             try:
                 self._before_step(t, h)
                 if on_step is not None:
@@ -165,6 +169,8 @@ class SimulationModel:
                 # would turn the exception into an error of its own: stop the solve instead
                 interrupted.append(t - h)
                 return False
+            finally:
+                self._step_outputs = None
             return True
         self.mbs.SetPreStepUserFunction(prestep)
         self.status = "completed"
