@@ -6,7 +6,8 @@ For each hub wind (default 8 m/s, below rated: h = 0.04 s; 18 m/s, above: h = 0.
 default steps) it times, in one process: the turbulence generation, the coupled run (BEM,
 controller, full-field wind at every station) and the same model without aerodynamics and
 controller (structure only, the same step and output), and reports simulated seconds per
-wall second and their ratio, plus the Python time per step of the wind interpolation. The
+wall second and their ratio, plus the Python time per step of the wind interpolation and
+where the coupled run's time went (the hook per step, one record, Exudyn per step). The
 channels are recorded at the interval of the cases `flexrotor dlc` writes (0.08 s, 12.5 Hz).
 
 Run: python benchmarks/dlc_speed.py [--duration 600] [--winds 8,18] [--json]. Not a test.
@@ -40,6 +41,17 @@ def case(wind: float, duration: float, aero: bool = True) -> RunConfig:
         "outputs": {"dt_s": OUTPUT_DT_S}})
 
 
+def _timed(fn, spent: dict, key: str):
+    """``fn`` with its wall time added to ``spent[key]``."""
+    def timed(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            spent[key] += time.perf_counter() - t0
+    return timed
+
+
 def run(wind: float, duration: float) -> dict:
     defn = load_turbine("iwt-7.5-164")
     cfg = case(wind, duration)
@@ -49,10 +61,13 @@ def run(wind: float, duration: float) -> dict:
     gen = time.perf_counter() - t0
     # the coupled case (build generates its own field again, before the clock starts)
     model, loop = build(cfg, defn)
+    spent = {"on_step": 0.0, "record": 0.0}
+    model._record = _timed(model._record, spent, "record")
     t0 = time.perf_counter()
-    df = model.run(duration, h=h, on_step=loop, extra_channels=loop.channels,
-                   output_dt=cfg.outputs.dt_s)
+    df = model.run(duration, h=h, on_step=_timed(loop, spent, "on_step"),
+                   extra_channels=loop.channels, output_dt=cfg.outputs.dt_s)
     coupled = time.perf_counter() - t0
+    records = len(df)
     steps = duration / h
     wind_field = loop.coupling.wind
     pos = model.blade_state_arrays().position
@@ -73,6 +88,11 @@ def run(wind: float, duration: float) -> dict:
             "structure_sim_per_wall": duration / structure,
             "ratio": (coupled + gen) / structure, "steps": int(steps),
             "wind_interpolation_ms_per_step": wind_ms,
+            # where the coupled run's wall time went: the aerodynamics and controller hook
+            # per step, one record of all channels, and the rest (Exudyn's step) per step
+            "on_step_ms_per_step": spent["on_step"] / steps * 1e3,
+            "record_ms": spent["record"] / records * 1e3,
+            "exudyn_ms_per_step": (coupled - sum(spent.values())) / steps * 1e3,
             "status": df.attrs["status"], "field_points": int(np.prod(field.velocity.shape[:3]))}
 
 
@@ -87,13 +107,14 @@ def main():
         print(json.dumps({"rows": rows}, indent=2))
         return
     print(f"{'wind':>5} {'h':>5} {'gen s':>6} {'coupled':>8} {'w/o gen':>8} {'structure':>9} "
-          f"{'ratio':>6} {'wind ms':>8}")
+          f"{'ratio':>6} {'wind ms':>8} {'hook ms':>8} {'record ms':>9} {'Exudyn ms':>9}")
     for r in rows:
         no_gen = r["coupled_sim_per_wall_without_generation"]
         print(f"{r['wind_m_s']:5.1f} {r['h']:5.2f} {r['generation_s']:6.1f} "
               f"{r['coupled_sim_per_wall']:8.2f} {no_gen:8.2f} "
               f"{r['structure_sim_per_wall']:9.2f} {r['ratio']:6.2f} "
-              f"{r['wind_interpolation_ms_per_step']:8.3f}")
+              f"{r['wind_interpolation_ms_per_step']:8.3f} {r['on_step_ms_per_step']:8.3f} "
+              f"{r['record_ms']:9.3f} {r['exudyn_ms_per_step']:9.3f}")
 
 
 if __name__ == "__main__":
