@@ -53,6 +53,8 @@ from .vawt_mass import (
 __all__ = ["VawtModel", "VawtOptions", "blade_mass_properties", "rotor_mass_properties",
            "rotor_top_mass"]
 from .simulation import SimulationModel
+from .vawt_root import CHANNELS as ROOT_CHANNELS
+from .vawt_root import root_channels
 
 _AXIS = np.array([0.0, 0.0, 1.0])          # the rotor's spin axis, global z
 
@@ -140,7 +142,7 @@ CHANNELS = ChannelSet([
             "(with a flexible tower)"),
 ])
 CHANNEL_UNITS = CHANNELS.exact_units()
-_ALL_CHANNELS = CHANNELS + SECONDARY_CHANNELS
+_ALL_CHANNELS = CHANNELS + ROOT_CHANNELS + SECONDARY_CHANNELS
 
 
 class VawtModel(SimulationModel):
@@ -203,7 +205,9 @@ class VawtModel(SimulationModel):
         unknown = set(counts) - {gr.name for gr in defn.groups}
         if unknown:
             raise DefinitionError("unknown blade group", None, "load_points", sorted(unknown)[0])
-        self.blades, self.info, self._sets = [], [], []
+        #: the blades' root clamps (Exudyn joints), in the order of ``blades``
+        self.blades, self.info, self._sets, self.root_joints = [], [], [], []
+        self._to_root = []       # clamp frame -> blade root axes (vawt_root.root_loads)
         self._ref_point, self._ref_frame, self._tip_ref, self._tip_frame = [], [], [], []
         w0 = np.array([0.0, 0.0, omega0])
         self.arms = [] if options.cross_arm is None else self._cross_arms(defn, R0, w0)
@@ -232,12 +236,13 @@ class VawtModel(SimulationModel):
                                  rotation_axis_body=Rb.T @ np.array([0.0, 0.0, 1.0]),
                                  rotation_point_body=Rb.T @ (-o), point_masses=pms)
                 if self.arms:           # on the arm's tip (a rigid marker there)
-                    body.attach(mbs, self.arms[k].top_marker, self.arms[k].top_rotation_ref)
+                    parent, P = self.arms[k].top_marker, self.arms[k].top_rotation_ref
                 else:
-                    parent = mbs.AddMarker(eii.MarkerBodyRigid(
+                    parent, P = mbs.AddMarker(eii.MarkerBodyRigid(
                         bodyNumber=self.rotor_body, localHT=exu.HT(rotation=Rb,
-                                                                   translation=list(o))))
-                    body.attach(mbs, parent, R0 @ Rb)
+                                                                   translation=list(o)))), R0 @ Rb
+                self.root_joints.append(body.attach(mbs, parent, P))
+                self._to_root.append(body.root_rotation_ref.T @ np.asarray(P))
                 self.blades.append(body)
                 group_bodies.append(body)
                 self.info.append(BladeInfo(name=f"{gr.name}{k + 1}", group=gr.name, index=k,
@@ -562,6 +567,8 @@ class VawtModel(SimulationModel):
             ch[f"tipUp_{info.name}"] = float(dr[2])
         for info, tw in zip(self.info, self.tip_twists()):
             ch[f"tipTwist_{info.name}"] = float(tw)
+        ch.update(root_channels([i.name for i in self.info], self.mbs, self.root_joints,
+                                self._to_root))
         if self.tower is not None:
             for a, v in zip("xyz", self.bearing_displacement()):
                 ch[f"towerTop_displacement_{a}"] = float(v)
