@@ -10,12 +10,15 @@ import numpy as np
 
 from ..definition import frames
 from ..definition.frames import cross_rows
-from .load_sums import blade_root_loads, lumped_load, rigid_load
+from .load_sums import blade_root_loads, lumped_load, rigid_load, rotary_moments
 
 
 class HawtChannels:
     """Channel evaluation of :class:`~turbines.structure.hawt.TurbineModel` (a mixin: it reads
     the model's nodes, bodies and applied loads)."""
+
+    _rates = None           # the blades' frame rates of the record (rotary inertia terms)
+    _J_rot = None           # per blade, its lumps' own inertias summed (body axes)
 
     def channels(self, time: float | None = None) -> dict:
         """All output channels at the current state (see :func:`channel_units`); ``time`` is the
@@ -44,6 +47,7 @@ class HawtChannels:
         self._load_back = (self.R @ frames.rotation_from_vector(-w_rotor * self._load_lead).T
                            if self._load_lead else self.R)
         kins = self._blade_channel_kinematics()
+        self._frame_rates()
         F_all, M0_all = (np.asarray(x) for x in self._root_loads(kins))   # (B, 3), origin
         names = self._blade_names()
         B = len(kins)
@@ -169,6 +173,10 @@ class HawtChannels:
             f_ext, m_ext, p_ext = f_ext[sel_e], m_ext[sel_e], p_ext[sel_e]
         F = f_in.sum(0) + f_ext.sum(0)
         M = cross_rows(pos, f_in).sum(0) + cross_rows(p_ext, f_ext).sum(0) + m_ext.sum(0)
+        if self._rates is not None:        # the lumps' own inertias (a pure moment)
+            J = self.blades[k].lump_rotary
+            J = (J * frac[:, None, None]).sum(0) if arc_min is not None else J.sum(0)
+            M = M + rotary_moments(*(x[k:k + 1] for x in self._rates), J[None])[0]
         return F, (M if about is None else M - cross_rows(about, F))
 
     def _root_loads(self, kins):
@@ -184,8 +192,26 @@ class HawtChannels:
             stations = np.array([kin[1] for kin in kins])
             pos = np.array([pts[2] for pts, *_ in kins])
             acc = np.array([pts[3] for pts, *_ in kins])
-        return blade_root_loads(pos, acc, masses[0], self.gravity, np.array(self._blade_loads),
+        F, M = blade_root_loads(pos, acc, masses[0], self.gravity, np.array(self._blade_loads),
                                 np.array(self._blade_moments), stations, self._load_back)
+        if self._rates is not None:
+            M = M + rotary_moments(*self._rates, self._J_rot)
+        return F, M
+
+    def _frame_rates(self):
+        """The blades' frame rotations, angular velocities and accelerations (B, ...) for the
+        rotary-inertia moments of their lumps (``self._rates``; None for beam blades, whose
+        nodes turn each by itself)."""
+        if any(b.lump_rotary is None for b in self.blades):
+            self._rates = None
+            return
+        if self._J_rot is None:
+            self._J_rot = np.array([b.lump_rotary.sum(0) for b in self.blades])
+        if self._batch is not None:
+            self._rates = self._batch.frame_rates(self.mbs)
+        else:
+            self._rates = tuple(np.array(x) for x in zip(*(b.frame_rates(self.mbs)
+                                                          for b in self.blades)))
 
     def _rigid_load(self, node, m, c, J, about):
         """Gravity minus inertia (d'Alembert) of a rigid part on ``node`` (CG ``c`` and inertia

@@ -15,7 +15,7 @@ from ..compiled import AVAILABLE, compile_loops
 from ..definition import frames
 from ..definition.frames import cross_rows
 
-__all__ = ["blade_root_loads", "lumped_load", "rigid_load"]
+__all__ = ["blade_root_loads", "lumped_load", "rigid_load", "rotary_moments"]
 _LOOPS = ("_blade_root_loads", "_lumped_load", "_rigid_load")
 
 
@@ -159,3 +159,15 @@ def _rigid_load(A, w, al, a0, p0, m, cg, J, about, g, out):
     out[3] = -(gl[0] + w[1] * gw[2] - w[2] * gw[1]) + r1 * f2 - r2 * f1
     out[4] = -(gl[1] + w[2] * gw[0] - w[0] * gw[2]) + r2 * f0 - r0 * f2
     out[5] = -(gl[2] + w[0] * gw[1] - w[1] * gw[0]) + r0 * f1 - r1 * f0
+
+
+# ------------------------------------------------------------------ rotary inertia of lumps
+def rotary_moments(A, w, al, J) -> np.ndarray:
+    """d'Alembert moment (B, 3) [N m] of bodies' lumps' own inertias ``J`` (B or 1, 3, 3)
+    [kg m^2] (body axes, about each lump's centre; summed, as they turn with the body's
+    frame) on frames with rotation ``A`` (B, 3, 3), angular velocity ``w`` and acceleration
+    ``al`` (B, 3): -(J_g al + w x J_g w), J_g = A J A^T. A pure moment: the same about any
+    point. The lumps' elastic rotation relative to the frame is left out."""
+    Jg = A @ J @ np.swapaxes(A, -1, -2)
+    Jw = np.einsum("bij,bj->bi", Jg, w)
+    return -(np.einsum("bij,bj->bi", Jg, al) + cross_rows(w, Jw))

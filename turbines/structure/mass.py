@@ -124,6 +124,14 @@ def tributary_lumps(sections: SectionTable, arc: np.ndarray) -> list[Lump]:
     return out
 
 
+def lump_rotary_inertias(fe: BeamFE, lumps: list[Lump]) -> np.ndarray:
+    """Each lump's inertia about its own centre of mass (k, 3, 3) [kg m^2], body axes: with
+    the lumps as point masses at their centres it completes :func:`lumps_properties` (what a
+    force summation over point masses leaves out)."""
+    return np.array([lump.properties(fe.position[i], fe.frame[i]).inertia
+                     for i, lump in enumerate(lumps)])
+
+
 def lumps_properties(fe: BeamFE, lumps: list[Lump]) -> MassProperties:
     """The lumped masses of a beam FE as one rigid mass in the body frame (what a ``rigid``
     body carries)."""

@@ -77,6 +77,16 @@ class Body:
     root_marker: int
     stations: np.ndarray
     mass_kg: float
+    #: the lumps' own inertias about their centres (k, 3, 3) [kg m^2] in body axes, for bodies
+    #: on one floating frame (rigid, cms); None for beams (each node turns by itself)
+    lump_rotary: np.ndarray | None = None
+
+    def frame_rates(self, mbs):
+        """(rotation (3, 3), angular velocity (3,) [rad/s], angular acceleration (3,)
+        [rad/s^2]) of the body's frame node, global."""
+        return (_output(mbs, self.node, "RotationMatrix").reshape(3, 3),
+                _output(mbs, self.node, "AngularVelocity"),
+                _output(mbs, self.node, "AngularAcceleration"))
 
     def states(self, mbs, kin=None, lead: float = 0.0) -> States:  # pragma: no cover
         """Station kinematics now, or ``lead`` [s] ahead: the body's coordinates (or frames)

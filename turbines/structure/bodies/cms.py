@@ -13,6 +13,7 @@ from exudyn.FEM import ObjectFFRFreducedOrderInterface
 from ...definition import frames
 from ...definition.frames import cross_rows
 from ..beamfe import BeamFE, _shape
+from ..mass import lump_rotary_inertias
 from . import kernels
 from .base import Body, States, _frame_loads, _output
 
@@ -85,6 +86,7 @@ class CmsBody(Body):
         cg = np.array([fe.frame[i] @ l[1] for i, l in enumerate(lumps)])
         self._lump_pos = fe.position + cg
         self.lump_mass = np.array([l[0] for l in lumps])
+        self.lump_rotary = lump_rotary_inertias(fe, lumps)
         self._lump_shapes = np.array([basis[6 * i:6 * i + 3]
                                       - frames.skew(cg[i]) @ basis[6 * i + 3:6 * i + 6]
                                       for i in range(fe.n_nodes)])

@@ -117,6 +117,12 @@ class CmsBladeSet:
         acc = frames.point_acceleration(a0[:, None], al[:, None], w[:, None], arm, rel_v, rel_a)
         return stations, r[:, None] + arm, acc, r, A
 
+    def frame_rates(self, mbs):
+        """(rotations (B, 3, 3), angular velocities (B, 3) [rad/s], angular accelerations
+        (B, 3) [rad/s^2]) of the blades' floating frames, global, from one coordinate read."""
+        c, cd, cdd, *_ = self._coordinates(mbs)
+        return frames.euler_parameter_frames(c[:, 3:], cd[:, 3:], cdd[:, 3:])
+
     def _kernel_states(self, mbs, lead):
         """:meth:`states` through :func:`turbines.structure.bodies.kernels.stations`."""
         point, U, Rs, fr, H, Wt = self._k_args

@@ -8,7 +8,7 @@ import numpy as np
 from ...definition import frames
 from ...definition.frames import cross_rows
 from ..beamfe import BeamFE
-from ..mass import inertia6, lumps_properties
+from ..mass import inertia6, lump_rotary_inertias, lumps_properties
 from .base import Body, States, _frame_loads, _output
 
 
@@ -22,6 +22,7 @@ class RigidBody(Body):
         self.mass_kg, self.com, self.inertia = m, com, J
         self._lump_arc = fe.arc.copy()
         self.lump_mass = np.array([l[0] for l in lumps])
+        self.lump_rotary = lump_rotary_inertias(fe, lumps)
         self._lump_pos = np.array([p + fe.frame[i] @ l[1] for i, (l, p) in
                                    enumerate(zip(lumps, fe.position))])
         v0 = cross_rows(omega, origin - centre)
