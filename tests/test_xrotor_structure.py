@@ -399,3 +399,19 @@ def test_beam_twist_from_a_concentrated_force(xrotor):
     _, tw_axis = _settled_tip("beam", blade, np.array([L / 2]), force, chord_fraction=None)
     assert tw_qc == pytest.approx(ref, rel=0.02)
     assert abs(tw_axis) < 0.01 * abs(ref)
+
+
+def test_beam_blades_started_at_speed_warn(xrotor):
+    """Undeformed beam blades released at 0.83 rad/s swing to tens of metres at the tip or
+    diverge (measured, docs/xrotor.md): building such a model warns and names the option;
+    from a ramp it does not."""
+    import warnings
+
+    from turbines.structure.vawt import VawtModel, VawtOptions
+    with pytest.warns(UserWarning, match="drive.ramp_s"):
+        VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="beam"),
+                                      drive=Drive(omega_rad_s=0.83)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        VawtModel(xrotor, VawtOptions(blade=BodyOptions(model="beam"),
+                                      drive=Drive(omega_rad_s=0.83, ramp_s=20.0)))

@@ -13,6 +13,7 @@ counter-clockwise seen from above; VAWT blade-root frames). Arrays in and out ar
 """
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -199,6 +200,13 @@ class VawtModel(SimulationModel):
             self.drive.set_resistant_torque(d.torque_nm)
         # ---------------------------------------------------------- blades
         bopt = options.blade
+        if bopt.model == "beam" and omega0 > 0:
+            # measured: at 0.83 rad/s the undeformed beam blades swing to 24-40 m at the tip
+            # (h = 0.005-0.01 s) or diverge at t = 0.14 s (h = 0.02 s); from a ramp they agree
+            # with the cms blades (docs/xrotor.md)
+            warnings.warn(f"beam blades started at {omega0:.3g} rad/s without a speed ramp "
+                          "swing far from their deflected shape and may diverge: set "
+                          "drive.ramp_s (imposed) or start from rest", stacklevel=2)
         if bopt.model == "cms" and bopt.reference_speed_rad_s == 0.0:
             bopt = bopt.replace(reference_speed_rad_s=self.omega_ref)
         counts = options.load_points or {}
