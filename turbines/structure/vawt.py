@@ -141,9 +141,9 @@ CHANNELS = ChannelSet([
     Channel("tipTwist_*", "rad", "elastic tip twist of a blade"),
     Channel("towerTop_displacement_*", "m", "tower-top displacement along global axis a "
             "(with a flexible tower)"),
-])
+]) + ROOT_CHANNELS
 CHANNEL_UNITS = CHANNELS.exact_units()
-_ALL_CHANNELS = CHANNELS + ROOT_CHANNELS + SECONDARY_CHANNELS
+_ALL_CHANNELS = CHANNELS + SECONDARY_CHANNELS
 
 
 class VawtModel(SimulationModel):
