@@ -102,13 +102,22 @@ def main():
     p.add_argument("--winds", default="8,18")
     p.add_argument("--json", action="store_true")
     a = p.parse_args()
-    rows = [run(float(w), a.duration) for w in a.winds.split(",")]
+    try:
+        winds = [float(w) for w in a.winds.split(",")]
+    except ValueError as exc:
+        p.error(f"--winds takes comma-separated numbers ({exc})")
+    if not (a.duration > 0 and all(w > 0 for w in winds)):
+        p.error(f"--duration and --winds must be > 0 (got {a.duration:g}, {a.winds!r})")
+    rows = [run(w, a.duration) for w in winds]
     if a.json:
         print(json.dumps({"rows": rows}, indent=2))
         return
     print(f"{'wind':>5} {'h':>5} {'gen s':>6} {'coupled':>8} {'w/o gen':>8} {'structure':>9} "
           f"{'ratio':>6} {'wind ms':>8} {'hook ms':>8} {'record ms':>9} {'Exudyn ms':>9}")
     for r in rows:
+        if r["status"] != "completed":        # the speeds of a run that stopped early mislead
+            print(f"{r['wind_m_s']:5.1f} {r['h']:5.2f} the coupled run {r['status']}")
+            continue
         no_gen = r["coupled_sim_per_wall_without_generation"]
         print(f"{r['wind_m_s']:5.1f} {r['h']:5.2f} {r['generation_s']:6.1f} "
               f"{r['coupled_sim_per_wall']:8.2f} {no_gen:8.2f} "

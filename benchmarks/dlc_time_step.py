@@ -62,16 +62,28 @@ def main():
     p.add_argument("--steps", default="0.01,0.02,0.04")
     p.add_argument("--json", action="store_true")
     a = p.parse_args()
+    try:
+        steps = sorted(float(h) for h in a.steps.split(","))
+        winds = [float(w) for w in a.winds.split(",")]
+    except ValueError as exc:
+        p.error(f"--steps and --winds take comma-separated numbers ({exc})")
+    if not all(h > 0 for h in steps) or not all(w > 0 for w in winds):
+        p.error(f"--steps and --winds must be > 0 (got {a.steps!r}, {a.winds!r})")
+    if not 0 <= a.start < a.duration:
+        p.error(f"--from must lie in [0, --duration) (got {a.start:g}, {a.duration:g})")
     defn = load_turbine("iwt-7.5-164")
-    steps = sorted(float(h) for h in a.steps.split(","))
-    rows = [measure(float(w), h, a.duration, a.start, defn)
-            for w in a.winds.split(",") for h in steps]
+    rows = [measure(w, h, a.duration, a.start, defn) for w in winds for h in steps]
     if a.json:
         print(json.dumps({"rows": rows}, indent=2))
         return
     print(f"{'wind':>5} {'h':>5} {'sim/wall':>8} " + " ".join(f"{c:>17}" for c in COLUMNS))
     for r in rows:
         ref = next(q for q in rows if q["wind_m_s"] == r["wind_m_s"] and q["h"] == steps[0])
+        if r["status"] != "completed" or ref["status"] != "completed":
+            # a run that stopped early has no statistics to compare
+            print(f"{r['wind_m_s']:5.1f} {r['h']:5.3f} run: {r['status']}; "
+                  f"reference: {ref['status']}")
+            continue
         diffs = [100 * (r[c] / ref[c] - 1) if ref[c] else np.nan for c in COLUMNS]
         print(f"{r['wind_m_s']:5.1f} {r['h']:5.3f} {r['sim_per_wall']:8.2f} "
               + " ".join(f"{d:+16.2f}%" for d in diffs))

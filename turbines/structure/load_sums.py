@@ -119,8 +119,8 @@ def rigid_load(A, w, al, a0, p0, mass, cg, J, about, gravity, kernel=None):
     if not _use(kernel):
         arm = A @ cg
         f = mass * (gravity - frames.point_acceleration(a0, al, w, arm))
-        Jg = A @ J @ A.T
-        mo = -(Jg @ al + cross_rows(w, Jg @ w))
+        mo = rotary_moments(np.asarray(A)[None], np.asarray(w)[None], np.asarray(al)[None],
+                            np.asarray(J)[None])[0]
         return f, mo + cross_rows(p0 + arm - about, f)
     out = np.empty(6)
     _rigid_load(_f64(A), _f64(w), _f64(al), _f64(a0), _f64(p0), float(mass), _f64(cg),
